@@ -1,0 +1,32 @@
+# One command builds the book, one runs the tests; both create .venv on first use.
+PYTHON ?= python3
+VENV ?= .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed-$(shell cat environment-requirements.txt pyproject.toml | sha256sum | cut -c1-12)
+
+.PHONY: book test data rerun benchmark clean
+
+$(STAMP): environment-requirements.txt pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -r environment-requirements.txt
+	rm -f $(VENV)/.installed-*
+	touch $(STAMP)
+
+book: $(STAMP)  ## build the book into _build/html (notebooks executed, warnings are errors)
+	$(BIN)/jupyter-book build . -W -n --keep-going
+
+test: $(STAMP)  ## unit, property, notebook (nbval), papermill and browser tests
+	$(BIN)/python -m pytest
+
+data: $(STAMP)  ## regenerate the simulated bench data set into data/bench (refuses to overwrite)
+	$(BIN)/python -m seadesign.testbed --out data/bench
+
+rerun: $(STAMP)  ## rerun every notebook with PARAMS=file.yml into OUT=runs/NAME
+	$(BIN)/python -m seadesign.rerun $(PARAMS) --out $(OUT)
+
+benchmark: $(STAMP)
+	$(BIN)/python benchmarks/bench_design.py
+
+clean:
+	rm -rf _build

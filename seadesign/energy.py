@@ -1,0 +1,235 @@
+"""Motor energy over a task: the exact expression (eq. 8) and its convex approximation (eq. 9).
+
+Both functions integrate with the Euler rule over the given samples,
+:math:`E \\approx \\Delta t\\sum_i(\\cdot)_i`, and return joules over the
+whole trajectory (divide by the number of cycles for energy per cycle).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._checks import as_array, as_positive, same_length
+from .model import _check, compliance_samples, electrical_power_w, motor_velocity_rad_per_s, velocity_sign
+from .parameters import ActuatorParams
+from .trajectories import LoadTrajectory
+
+__all__ = [
+    "EnergyCoefficients",
+    "energy_coefficients",
+    "energy_exact",
+    "energy_convex",
+    "energy_frictionless",
+    "approximation_gap",
+    "electrical_energy_per_cycle",
+    "energy_exact_curve",
+    "energy_convex_curve",
+]
+
+
+@dataclass(frozen=True, eq=False)
+class EnergyCoefficients:
+    """Per-sample coefficients of eq. 9, so that with :math:`x_i = \\dot q_{l,i} - \\dot\\tau_{l,i}\\alpha_{s,i}`
+
+    .. math:: E \\approx \\Delta t\\sum_i \\big[(\\gamma_{1i}\\alpha_{s,i} + \\gamma_{2i})^2/k_m^2
+              + \\mu_t^2/k_m^2 - \\tau_{l,i}\\dot q_{l,i} + c_{abs}|x_i| + b_m r^2 x_i^2\\big].
+    """
+
+    dt_s: float
+    gamma1: np.ndarray  # [N·m·N·m/rad ... ] coefficient of compliance in the frictionless motor torque
+    gamma2: np.ndarray  # [N·m]
+    load_velocity: np.ndarray  # [rad/s]
+    torque_rate: np.ndarray  # [N·m/s]
+    load_power_w: np.ndarray  # τ_l q̇_l [W]
+    km2: float  # k_m² [N²·m²/W]
+    abs_weight: float  # μ_t r + 2 b_m μ_t r / k_m² [N·m]
+    viscous_weight: float  # b_m r² [N·m·s/rad]
+    coulomb_heat_w: float  # μ_t²/k_m² [W]
+
+
+def energy_coefficients(traj: LoadTrajectory, actuator: ActuatorParams) -> EnergyCoefficients:
+    """Coefficients of eq. 9 for a trajectory and an actuator.
+
+    Notes
+    -----
+    :math:`\\gamma_1 = -I_m\\ddot\\tau_l r - b_m\\dot\\tau_l r`,
+    :math:`\\gamma_2 = I_m\\ddot q_l r + b_m\\dot q_l r - \\tau_l/r`, so that the
+    friction-free motor torque is :math:`\\gamma_1\\alpha_s + \\gamma_2`.
+    """
+    _check(traj, actuator)
+    r, im, bm, mu = actuator.gear_ratio, actuator.inertia_kg_m2, actuator.viscous_nm_s_per_rad, actuator.coulomb_nm
+    km2 = actuator.motor_constant_nm_per_sqrt_w**2
+    g1 = -im * traj.torque_accel_nm_per_s2 * r - bm * traj.torque_rate_nm_per_s * r
+    g2 = im * traj.acceleration_rad_per_s2 * r + bm * traj.velocity_rad_per_s * r - traj.torque_nm / r
+    return EnergyCoefficients(
+        dt_s=traj.dt_s,
+        gamma1=g1,
+        gamma2=g2,
+        load_velocity=traj.velocity_rad_per_s,
+        torque_rate=traj.torque_rate_nm_per_s,
+        load_power_w=traj.torque_nm * traj.velocity_rad_per_s,
+        km2=km2,
+        abs_weight=mu * r + 2.0 * bm * mu * r / km2,
+        viscous_weight=bm * r**2,
+        coulomb_heat_w=mu**2 / km2,
+    )
+
+
+def _warn_if_open(traj: LoadTrajectory, name: str):
+    if not traj.periodic:
+        import warnings
+
+        warnings.warn(
+            f"{name}: the trajectory is not marked periodic; eq. 9 assumes equal initial and final "
+            "kinematics and kinetics (Sec. II-B.2)",
+            UserWarning,
+            stacklevel=3,
+        )
+
+
+def energy_exact(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> float:
+    """Motor energy with Coulomb friction kept exactly (eq. 8, before approximation) [J].
+
+    Notes
+    -----
+    .. math:: E_m = \\int_{t_0}^{t_f} i_m v_s\\,dt
+                  = \\int_{t_0}^{t_f}\\Big(\\frac{\\tau_m^2}{k_m^2} + \\tau_m\\dot q_m\\Big)dt
+
+    with :math:`\\tau_m` from eq. 1 including :math:`\\mu_t\\,\\mathrm{sign}(\\dot q_m)`
+    (:math:`\\mathrm{sign}(0)=0`). This function is not convex in the
+    compliance; it is what a bench with the design model's physics would
+    consume. Regenerated energy counts as recovered.
+    """
+    return float(traj.dt_s * np.sum(electrical_power_w(traj, actuator, spring, friction=True)))
+
+
+def energy_convex(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> float:
+    """Convex approximation of the motor energy (eq. 9) [J].
+
+    Notes
+    -----
+    .. math::
+        E_m \\approx \\Delta t\\sum_{i=1}^n\\Big(\\frac{\\gamma_{1i}^2\\alpha_{s,i}^2}{k_m^2}
+        + \\frac{2\\gamma_{1i}\\gamma_{2i}\\alpha_{s,i}}{k_m^2} + \\frac{\\gamma_{2i}^2}{k_m^2}
+        + \\frac{\\mu_t^2}{k_m^2} - \\tau_{l,i}\\dot q_{l,i}
+        + \\Big(\\mu_t r + \\frac{2 b_m\\mu_t r}{k_m^2}\\Big)|\\dot q_{l,i} - \\dot\\tau_{l,i}\\alpha_{s,i}|
+        + b_m r^2(\\dot q_{l,i} - \\dot\\tau_{l,i}\\alpha_{s,i})^2\\Big)
+
+    It follows from eq. 8 by taking :math:`\\mathrm{sign}^2(\\dot q_m)\\approx 1`,
+    dropping :math:`-2\\mu_t\\tau_l\\,\\mathrm{sign}(\\dot q_m)/(r k_m^2)`, and using
+    periodicity to drop :math:`\\oint I_m\\ddot q_m\\dot q_m`,
+    :math:`\\oint\\tau_l\\dot\\tau_l` and :math:`\\oint\\ddot q_m\\,\\mathrm{sign}(\\dot q_m)`.
+    (The text of the paper prints the dropped Coulomb cross term without its
+    factor 2; the expansion of :math:`\\tau_m^2` gives 2.)
+    """
+    _warn_if_open(traj, "energy_convex")
+    c = energy_coefficients(traj, actuator)
+    alpha = compliance_samples(traj, spring)
+    x = c.load_velocity - c.torque_rate * alpha
+    heat = (c.gamma1 * alpha + c.gamma2) ** 2 / c.km2 + c.coulomb_heat_w
+    per_sample = heat - c.load_power_w + c.abs_weight * np.abs(x) + c.viscous_weight * x**2
+    return float(c.dt_s * np.sum(per_sample))
+
+
+def energy_frictionless(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> float:
+    """Eq. 9 with the transmission's Coulomb friction neglected (:math:`\\mu_t = 0`) [J].
+
+    The convex quadratic of the earlier frictionless formulation (ref. [8] of
+    the paper); viscous friction :math:`b_m` is kept.
+    """
+    return energy_convex(traj, actuator.replace(coulomb_nm=0.0), spring)
+
+
+def approximation_gap(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> dict:
+    """The terms eq. 9 drops from eq. 8, each integrated [J].
+
+    Returns
+    -------
+    dict
+        ``"coulomb_load_cross"``: :math:`-\\frac{2\\mu_t}{r k_m^2}\\int\\tau_l\\,\\mathrm{sign}(\\dot q_m)`;
+        ``"sign_squared"``: :math:`\\frac{\\mu_t^2}{k_m^2}\\int(\\mathrm{sign}^2(\\dot q_m) - 1)`;
+        ``"coulomb_inertia"``: :math:`\\frac{2 I_m\\mu_t}{k_m^2}\\int\\ddot q_m\\,\\mathrm{sign}(\\dot q_m)`;
+        ``"periodic_terms"``: :math:`\\int (2\\gamma_1\\alpha+2\\gamma_2) I_m \\ddot q_m /k_m^2\\ldots`,
+        the discrete residue of the integrals that vanish over a period;
+        ``"total"``: their sum, equal to ``energy_exact - energy_convex``.
+    """
+    from .model import motor_acceleration_rad_per_s2
+
+    dt = traj.dt_s
+    km2 = actuator.motor_constant_nm_per_sqrt_w**2
+    r, mu, im = actuator.gear_ratio, actuator.coulomb_nm, actuator.inertia_kg_m2
+    dq = motor_velocity_rad_per_s(traj, actuator, spring)
+    ddq = motor_acceleration_rad_per_s2(traj, actuator, spring)
+    sg = velocity_sign(dq, traj, actuator)
+    out = {
+        "coulomb_load_cross": float(-2 * mu / (r * km2) * dt * np.sum(traj.torque_nm * sg)),
+        "sign_squared": float(mu**2 / km2 * dt * np.sum(sg**2 - 1)),
+        "coulomb_inertia": float(2 * im * mu / km2 * dt * np.sum(ddq * sg)),
+    }
+    total = energy_exact(traj, actuator, spring) - energy_convex(traj, actuator, spring)
+    out["periodic_terms"] = float(total - sum(out.values()))
+    out["total"] = float(total)
+    return out
+
+
+def electrical_energy_per_cycle(time_s, current_a, voltage_v, frequency_hz) -> np.ndarray:
+    """Electrical energy :math:`\\int i_m v_s\\,dt` of each whole load cycle [J].
+
+    Parameters
+    ----------
+    time_s, current_a, voltage_v : array_like
+        Uniformly sampled log [s], [A], [V].
+    frequency_hz : float
+        Load frequency [Hz]; cycle ``k`` is ``[t0 + k/f, t0 + (k+1)/f)``.
+
+    Returns
+    -------
+    ndarray
+        Energy of each complete cycle [J] (Euler rule, as eq. 9).
+    """
+    t = as_array("time_s", time_s, min_length=2)
+    i = as_array("current_a", current_a, min_length=2)
+    v = as_array("voltage_v", voltage_v, min_length=2)
+    same_length(time_s=t, current_a=i, voltage_v=v)
+    f = as_positive("frequency_hz", frequency_hz)
+    dt = float((t[-1] - t[0]) / (t.size - 1))
+    cycle = np.floor((t - t[0]) * f + 1e-9).astype(int)
+    n_full = int(np.floor((t[-1] - t[0] + dt) * f + 1e-9))
+    if n_full < 1:
+        raise ValueError(f"the log ({t[-1] - t[0] + dt:.3g} s) holds no whole cycle at frequency_hz={f!r}")
+    power = i * v
+    return np.array([dt * power[cycle == k].sum() for k in range(n_full)])
+
+
+def energy_exact_curve(traj: LoadTrajectory, actuator: ActuatorParams, compliances_rad_per_nm) -> np.ndarray:
+    """:func:`energy_exact` of a linear spring at many compliances at once [J].
+
+    Vectorised over the compliances (one matrix of samples × compliances), for
+    grid searches and plots.
+    """
+    _check(traj, actuator)
+    alpha = as_array("compliances_rad_per_nm", np.atleast_1d(compliances_rad_per_nm))
+    if np.any(alpha < 0):
+        raise ValueError(f"compliances_rad_per_nm must be non-negative, got min {alpha.min()!r}")
+    r = actuator.gear_ratio
+    a = alpha[None, :]
+    dq = r * (traj.velocity_rad_per_s[:, None] - traj.torque_rate_nm_per_s[:, None] * a)
+    ddq = r * (traj.acceleration_rad_per_s2[:, None] - traj.torque_accel_nm_per_s2[:, None] * a)
+    tau = (actuator.inertia_kg_m2 * ddq + actuator.viscous_nm_s_per_rad * dq
+           + actuator.coulomb_nm * velocity_sign(dq, traj, actuator) - traj.torque_nm[:, None] / r)
+    km2 = actuator.motor_constant_nm_per_sqrt_w**2
+    return traj.dt_s * np.sum(tau**2 / km2 + tau * dq, axis=0)
+
+
+def energy_convex_curve(traj: LoadTrajectory, actuator: ActuatorParams, compliances_rad_per_nm) -> np.ndarray:
+    """:func:`energy_convex` of a linear spring at many compliances at once [J]."""
+    _check(traj, actuator)
+    alpha = as_array("compliances_rad_per_nm", np.atleast_1d(compliances_rad_per_nm))
+    c = energy_coefficients(traj, actuator)
+    a = alpha[None, :]
+    x = c.load_velocity[:, None] - c.torque_rate[:, None] * a
+    heat = (c.gamma1[:, None] * a + c.gamma2[:, None]) ** 2 / c.km2 + c.coulomb_heat_w
+    per = heat - c.load_power_w[:, None] + c.abs_weight * np.abs(x) + c.viscous_weight * x**2
+    return c.dt_s * per.sum(axis=0)

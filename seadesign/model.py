@@ -1,0 +1,141 @@
+"""Electromechanical model of the SEA (Sec. II-A.1, eqs. 1, 3, 5, 7).
+
+Every function takes a :class:`~seadesign.trajectories.LoadTrajectory`, an
+:class:`~seadesign.parameters.ActuatorParams` and a spring (a
+:class:`~seadesign.springs.LinearSpring`, a
+:class:`~seadesign.springs.PiecewiseLinearSpring` or a bare compliance in
+rad/(N·m)) and returns one value per sample.
+
+For a nonlinear spring the chain rule gives
+:math:`\\dot\\delta_s = \\alpha(\\tau_l)\\dot\\tau_l` and
+:math:`\\ddot\\delta_s = \\alpha(\\tau_l)\\ddot\\tau_l`, i.e. eq. 7 with the
+compliance of the segment that holds each sample (the :math:`\\alpha_{s,i}` of
+eq. 9); the impulses of :math:`\\ddot\\delta_s` where the torque crosses a
+breakpoint are neglected, as in the paper's nonlinear formulation.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .parameters import ActuatorParams
+from .springs import as_spring
+from .trajectories import LoadTrajectory
+
+__all__ = [
+    "compliance_samples",
+    "elongation_rad",
+    "motor_position_rad",
+    "motor_velocity_rad_per_s",
+    "motor_acceleration_rad_per_s2",
+    "motor_torque_nm",
+    "velocity_sign",
+    "motor_current_a",
+    "supply_voltage_v",
+    "electrical_power_w",
+]
+
+
+def _check(traj, actuator):
+    if not isinstance(traj, LoadTrajectory):
+        raise TypeError(f"traj must be a LoadTrajectory, got {type(traj).__name__}")
+    if actuator is not None and not isinstance(actuator, ActuatorParams):
+        raise TypeError(f"actuator must be an ActuatorParams, got {type(actuator).__name__}")
+
+
+def compliance_samples(traj: LoadTrajectory, spring) -> np.ndarray:
+    """Compliance :math:`\\alpha_{s,i}` at each sample's load torque [rad/(N·m)]."""
+    _check(traj, None)
+    return as_spring(spring).compliance_at(traj.torque_nm)
+
+
+def elongation_rad(traj: LoadTrajectory, spring) -> np.ndarray:
+    """Spring elongation :math:`\\delta_s = f^{-1}(\\tau_l)` [rad] (eq. 3)."""
+    _check(traj, None)
+    return as_spring(spring).elongation_rad(traj.torque_nm)
+
+
+def motor_position_rad(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> np.ndarray:
+    """Motor position :math:`q_m = r(q_l - \\delta_s)` [rad], from :math:`\\delta_s := q_l - q_m/r`."""
+    _check(traj, actuator)
+    return actuator.gear_ratio * (traj.position_rad - elongation_rad(traj, spring))
+
+
+def motor_velocity_rad_per_s(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> np.ndarray:
+    """Motor velocity, affine in compliance (eq. 7) [rad/s].
+
+    Notes
+    -----
+    .. math:: \\dot q_m(t) = r\\,(\\dot q_l(t) - \\dot\\tau_l(t)\\,\\alpha_s)
+    """
+    _check(traj, actuator)
+    alpha = compliance_samples(traj, spring)
+    return actuator.gear_ratio * (traj.velocity_rad_per_s - traj.torque_rate_nm_per_s * alpha)
+
+
+def motor_acceleration_rad_per_s2(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> np.ndarray:
+    """Motor acceleration :math:`\\ddot q_m = r(\\ddot q_l - \\ddot\\tau_l\\alpha_s)` [rad/s²]."""
+    _check(traj, actuator)
+    alpha = compliance_samples(traj, spring)
+    return actuator.gear_ratio * (traj.acceleration_rad_per_s2 - traj.torque_accel_nm_per_s2 * alpha)
+
+
+def velocity_sign(dq, traj: LoadTrajectory, actuator: ActuatorParams) -> np.ndarray:
+    r""":math:`\mathrm{sign}(\dot q_m)` with round-off treated as standstill.
+
+    A motor velocity below :math:`10^{-9}\,r\max|\dot q_l|` is rounding
+    noise of an exact standstill (e.g. eq. 7 at :math:`\alpha = A_q/A_\tau`), and
+    gets sign 0 as the paper's :math:`\mathrm{sign}(0)=0`.
+    """
+    scale = 1e-9 * actuator.gear_ratio * (float(np.max(np.abs(traj.velocity_rad_per_s))) + 1e-300)
+    dq = np.asarray(dq)
+    return np.where(np.abs(dq) <= scale, 0.0, np.sign(dq))
+
+
+def motor_torque_nm(traj: LoadTrajectory, actuator: ActuatorParams, spring, friction: bool = True) -> np.ndarray:
+    """Electromagnetic motor torque from the equation of motion (eq. 1) [N·m].
+
+    Parameters
+    ----------
+    friction : bool, default True
+        Include the transmission's Coulomb friction :math:`\\mu_t\\,\\mathrm{sign}(\\dot q_m)`.
+        ``False`` gives the friction-neglected torque used for convex torque
+        and voltage constraints (Sec. II-B.4).
+
+    Notes
+    -----
+    .. math:: \\tau_m = I_m\\ddot q_m + b_m\\dot q_m + \\mu_t\\,\\mathrm{sign}(\\dot q_m) - \\tau_l/r
+
+    with :math:`\\mathrm{sign}(0) = 0`.
+    """
+    _check(traj, actuator)
+    dq = motor_velocity_rad_per_s(traj, actuator, spring)
+    ddq = motor_acceleration_rad_per_s2(traj, actuator, spring)
+    tau = actuator.inertia_kg_m2 * ddq + actuator.viscous_nm_s_per_rad * dq - traj.torque_nm / actuator.gear_ratio
+    if friction:
+        tau = tau + actuator.coulomb_nm * velocity_sign(dq, traj, actuator)
+    return tau
+
+
+def motor_current_a(traj: LoadTrajectory, actuator: ActuatorParams, spring, friction: bool = True) -> np.ndarray:
+    """q-axis motor current :math:`i_m = \\tau_m/k_t` [A]."""
+    return motor_torque_nm(traj, actuator, spring, friction) / actuator.torque_constant_nm_per_a
+
+
+def supply_voltage_v(traj: LoadTrajectory, actuator: ActuatorParams, spring, friction: bool = True) -> np.ndarray:
+    """Supply voltage from eq. 5 (inductance neglected) [V].
+
+    Notes
+    -----
+    Eq. 5, :math:`\\tau_m = v_s k_t/R_m - \\dot q_m k_t^2/R_m`, solved for
+    :math:`v_s = R_m\\tau_m/k_t + k_t\\dot q_m`.
+    """
+    tau = motor_torque_nm(traj, actuator, spring, friction)
+    dq = motor_velocity_rad_per_s(traj, actuator, spring)
+    kt = actuator.torque_constant_nm_per_a
+    return actuator.resistance_ohm * tau / kt + kt * dq
+
+
+def electrical_power_w(traj: LoadTrajectory, actuator: ActuatorParams, spring, friction: bool = True) -> np.ndarray:
+    """Electrical power :math:`i_m v_s = \\tau_m^2/k_m^2 + \\tau_m\\dot q_m` [W]."""
+    return motor_current_a(traj, actuator, spring, friction) * supply_voltage_v(traj, actuator, spring, friction)

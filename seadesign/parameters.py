@@ -1,0 +1,204 @@
+"""Parameter records of the SEA: actuator (motor, transmission, limits) and thermal.
+
+Both records are frozen dataclasses validated on construction; the paper's
+Table I is available as a named preset (:meth:`ActuatorParams.table_i`,
+:meth:`ThermalParams.table_i`).
+
+References
+----------
+.. [1] E. Bolívar-Nieto, G. C. Thomas, E. Rouse, R. D. Gregg, "Convex
+   optimization for spring design in series elastic actuators: from theory
+   to practice", IROS 2021 (the paper this project reproduces), Table I.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+from ._checks import as_float, as_positive
+
+__all__ = ["ActuatorParams", "ThermalParams", "viscous_from_no_load", "RPM_TO_RAD_PER_S"]
+
+#: One revolution per minute in rad/s.
+RPM_TO_RAD_PER_S = 2.0 * math.pi / 60.0
+
+
+@dataclass(frozen=True)
+class ActuatorParams:
+    """Electromechanical parameters of an SEA's motor and transmission.
+
+    Parameters
+    ----------
+    torque_constant_nm_per_a : float
+        Motor torque constant :math:`k_t` (q-axis) [N·m/A].
+    resistance_ohm : float
+        Winding (terminal) resistance :math:`R_m` at ambient temperature [Ω].
+    inertia_kg_m2 : float
+        Rotor plus transmission inertia :math:`I_m`, motor side [kg·m²].
+    viscous_nm_s_per_rad : float
+        Lumped motor and transmission viscous friction :math:`b_m`, motor side [N·m·s/rad].
+    coulomb_nm : float
+        Coulomb friction of the transmission :math:`\\mu_t`, motor side [N·m]. Zero
+        is allowed (a frictionless transmission).
+    gear_ratio : float
+        Reduction ratio :math:`r` of the transmission [-].
+    max_velocity_rad_per_s : float
+        Maximum motor velocity :math:`\\dot q_{max}` [rad/s].
+    continuous_torque_nm : float
+        Continuous motor torque rating [N·m].
+    voltage_v : float
+        Supply voltage [V].
+
+    Notes
+    -----
+    The motor constant is :math:`k_m = k_t R_m^{-1/2}` (Sec. II-A.1); it sets
+    the heat dissipated for a given torque, :math:`P = \\tau_m^2 / k_m^2`.
+    """
+
+    torque_constant_nm_per_a: float
+    resistance_ohm: float
+    inertia_kg_m2: float
+    viscous_nm_s_per_rad: float
+    coulomb_nm: float
+    gear_ratio: float
+    max_velocity_rad_per_s: float
+    continuous_torque_nm: float
+    voltage_v: float
+
+    def __post_init__(self):
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if field.name in ("coulomb_nm", "viscous_nm_s_per_rad"):
+                checked = as_float(field.name, value)
+                if checked < 0:
+                    raise ValueError(f"{field.name} must be non-negative, got {checked!r}")
+            else:
+                checked = as_positive(field.name, value)
+            object.__setattr__(self, field.name, checked)
+
+    @property
+    def motor_constant_nm_per_sqrt_w(self) -> float:
+        """Motor constant :math:`k_m = k_t/\\sqrt{R_m}` [N·m/√W]."""
+        return self.torque_constant_nm_per_a / math.sqrt(self.resistance_ohm)
+
+    def replace(self, **changes) -> "ActuatorParams":
+        """Return a copy with some fields changed (validated again)."""
+        unknown = set(changes) - {f.name for f in dataclasses.fields(self)}
+        if unknown:
+            raise TypeError(f"unknown ActuatorParams field(s): {sorted(unknown)}")
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        """The fields as a plain dictionary (for manifests and notebooks)."""
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def table_i(cls) -> "ActuatorParams":
+        """The SEA of the paper's Table I (U8-KV100 motor, 50:1 planetary gear).
+
+        Inertia 1.2 kg·cm² = 1.2e-4 kg·m², viscous friction 3.61 mN·m·s/rad,
+        Coulomb friction 0.036 N·m, maximum velocity 2455 rpm, 36 V supply.
+        """
+        return cls(
+            torque_constant_nm_per_a=0.14,
+            resistance_ohm=0.279,
+            inertia_kg_m2=1.2e-4,
+            viscous_nm_s_per_rad=3.61e-3,
+            coulomb_nm=0.036,
+            gear_ratio=50.0,
+            max_velocity_rad_per_s=2455.0 * RPM_TO_RAD_PER_S,
+            continuous_torque_nm=1.1,
+            voltage_v=36.0,
+        )
+
+    @classmethod
+    def preset(cls, name: str) -> "ActuatorParams":
+        """A named preset; ``"table_i"`` is the paper's SEA."""
+        presets = {"table_i": cls.table_i}
+        if name not in presets:
+            raise ValueError(f"actuator preset must be one of {sorted(presets)}, got {name!r}")
+        return presets[name]()
+
+
+@dataclass(frozen=True)
+class ThermalParams:
+    """Two-node thermal network of the motor winding (eq. 6, Fig. 2).
+
+    Parameters
+    ----------
+    r_wh_k_per_w : float
+        Thermal resistance winding to housing :math:`R_{wh}` [K/W].
+    r_ha_k_per_w : float
+        Thermal resistance housing to ambient :math:`R_{ha}` [K/W].
+    c_wa_j_per_k : float
+        Thermal capacitance winding to ambient :math:`C_{wa}` [J/K] (= W·s/K).
+    c_ha_j_per_k : float
+        Thermal capacitance housing to ambient :math:`C_{ha}` [J/K].
+    copper_coefficient_per_k : float, default 0.00393
+        Temperature coefficient of resistance of copper :math:`\\alpha_{Cu}` [1/K].
+    ambient_temperature_c : float, default 25.0
+        Ambient temperature :math:`T_a` [°C]. The paper does not state it.
+    """
+
+    r_wh_k_per_w: float
+    r_ha_k_per_w: float
+    c_wa_j_per_k: float
+    c_ha_j_per_k: float
+    copper_coefficient_per_k: float = 0.00393
+    ambient_temperature_c: float = 25.0
+
+    def __post_init__(self):
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if field.name == "ambient_temperature_c":
+                checked = as_float(field.name, value)
+                if checked < -273.15:
+                    raise ValueError(f"{field.name} must be above absolute zero, got {checked!r}")
+            elif field.name == "copper_coefficient_per_k":
+                checked = as_float(field.name, value)
+                if checked < 0:
+                    raise ValueError(f"{field.name} must be non-negative, got {checked!r}")
+            else:
+                checked = as_positive(field.name, value)
+            object.__setattr__(self, field.name, checked)
+
+    def replace(self, **changes) -> "ThermalParams":
+        """Return a copy with some fields changed (validated again)."""
+        unknown = set(changes) - {f.name for f in dataclasses.fields(self)}
+        if unknown:
+            raise TypeError(f"unknown ThermalParams field(s): {sorted(unknown)}")
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        """The fields as a plain dictionary."""
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def table_i(cls) -> "ThermalParams":
+        """Thermal parameters of Table I: 1.1 K/W, 3.5 K/W, 36 J/K, 104 J/K."""
+        return cls(r_wh_k_per_w=1.1, r_ha_k_per_w=3.5, c_wa_j_per_k=36.0, c_ha_j_per_k=104.0)
+
+
+def viscous_from_no_load(torque_constant_nm_per_a, no_load_current_a, no_load_speed_rad_per_s) -> float:
+    """Viscous friction coefficient from the no-load point (Sec. II-A.1).
+
+    Parameters
+    ----------
+    torque_constant_nm_per_a : float
+        Torque constant :math:`k_t` [N·m/A].
+    no_load_current_a : float
+        No-load current :math:`i_{m,nl}` [A].
+    no_load_speed_rad_per_s : float
+        No-load speed :math:`\\dot q_{m,nl}` [rad/s].
+
+    Returns
+    -------
+    float
+        :math:`b_m = k_t i_{m,nl} / \\dot q_{m,nl}` [N·m·s/rad].
+    """
+    kt = as_positive("torque_constant_nm_per_a", torque_constant_nm_per_a)
+    i_nl = as_positive("no_load_current_a", no_load_current_a)
+    w_nl = as_positive("no_load_speed_rad_per_s", no_load_speed_rad_per_s)
+    return kt * i_nl / w_nl

@@ -1,0 +1,208 @@
+"""Series springs: linear, and piecewise-linear nonlinear springs (eq. 3, eq. 10).
+
+A spring maps torque to elongation, :math:`\\delta_s = f^{-1}(\\tau_s)`. Both
+classes describe it by their *compliance* :math:`\\alpha = d\\delta_s/d\\tau_s`
+[rad/(N·m)], the design variable of the convex program.
+
+A :class:`PiecewiseLinearSpring` has torque breakpoints
+:math:`b_0 < b_1 < \\dots < b_m` and one compliance per segment; its elongation
+is zero at zero torque and piecewise linear in torque, so that elongation is a
+*linear* function of the compliances (:meth:`PiecewiseLinearSpring.elongation_matrix`),
+which keeps the design program convex. Torques outside ``[b_0, b_m]`` extend
+the first or last segment.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._checks import as_array, as_nonnegative
+
+__all__ = ["LinearSpring", "PiecewiseLinearSpring", "segment_matrix", "elongation_matrix", "as_spring"]
+
+
+def _torque_array(torque_nm):
+    return np.asarray(as_array("torque_nm", np.atleast_1d(torque_nm), min_length=1), dtype=float)
+
+
+def segment_matrix(torque_nm, breakpoints_nm) -> np.ndarray:
+    """Indicator matrix ``S[i, j] = 1`` if ``torque_nm[i]`` lies in segment ``j``.
+
+    Segment ``j`` is ``[b_j, b_{j+1})``; the last one is closed; torques below
+    ``b_0`` belong to the first segment and above ``b_m`` to the last.
+    """
+    tau = _torque_array(torque_nm)
+    b = np.asarray(breakpoints_nm, dtype=float)
+    m = b.size - 1
+    idx = np.clip(np.searchsorted(b, tau, side="right") - 1, 0, m - 1)
+    S = np.zeros((tau.size, m))
+    S[np.arange(tau.size), idx] = 1.0
+    return S
+
+
+def elongation_matrix(torque_nm, breakpoints_nm) -> np.ndarray:
+    """Matrix ``A`` with ``elongation = A @ compliances`` (zero at zero torque).
+
+    ``A[i, j]`` is the signed length of the part of ``[0, τ_i]`` that lies in
+    segment ``j`` [N·m]; the outer segments extend to ±∞.
+    """
+    tau = _torque_array(torque_nm)
+    b = np.asarray(breakpoints_nm, dtype=float).copy()
+    lo, hi = b[:-1].copy(), b[1:].copy()
+    lo[0], hi[-1] = -np.inf, np.inf
+    t = tau[:, None]
+    pos = np.clip(np.minimum(t, hi) - np.maximum(0.0, lo), 0.0, None)
+    neg = np.clip(np.minimum(0.0, hi) - np.maximum(t, lo), 0.0, None)
+    return np.where(t >= 0, pos, -neg)
+
+
+@dataclass(frozen=True)
+class LinearSpring:
+    """A linear spring, :math:`\\tau_s = k_s \\delta_s`, :math:`\\alpha_s = 1/k_s`.
+
+    Parameters
+    ----------
+    compliance_rad_per_nm : float
+        Compliance :math:`\\alpha_s` [rad/(N·m)]; 0 is a rigid connection.
+    """
+
+    compliance_rad_per_nm: float
+
+    def __post_init__(self):
+        object.__setattr__(
+            self, "compliance_rad_per_nm", as_nonnegative("compliance_rad_per_nm", self.compliance_rad_per_nm)
+        )
+
+    n_segments = 1
+
+    @property
+    def stiffness_nm_per_rad(self) -> float:
+        """Stiffness :math:`k_s = 1/\\alpha_s` [N·m/rad] (inf if rigid)."""
+        return np.inf if self.compliance_rad_per_nm == 0 else 1.0 / self.compliance_rad_per_nm
+
+    def compliance_at(self, torque_nm) -> np.ndarray:
+        """Compliance at each torque [rad/(N·m)] (constant)."""
+        tau = _torque_array(torque_nm)
+        return np.full(tau.shape, self.compliance_rad_per_nm)
+
+    def elongation_rad(self, torque_nm) -> np.ndarray:
+        """Elongation :math:`\\delta_s = \\alpha_s\\tau_s` [rad]."""
+        return self.compliance_rad_per_nm * _torque_array(torque_nm)
+
+    def torque_nm(self, elongation_rad) -> np.ndarray:
+        """Torque for an elongation, :math:`\\tau_s = \\delta_s/\\alpha_s` [N·m]."""
+        d = np.asarray(as_array("elongation_rad", np.atleast_1d(elongation_rad)), dtype=float)
+        if self.compliance_rad_per_nm == 0:
+            raise ValueError("compliance_rad_per_nm is 0: a rigid spring has no torque-elongation inverse")
+        return d / self.compliance_rad_per_nm
+
+    def energy_j(self, torque_nm) -> np.ndarray:
+        """Stored elastic energy :math:`\\alpha\\tau^2/2` [J]."""
+        tau = _torque_array(torque_nm)
+        return 0.5 * self.compliance_rad_per_nm * tau**2
+
+
+@dataclass(frozen=True, eq=False)
+class PiecewiseLinearSpring:
+    """A nonlinear spring made of ``m`` linear torque segments (eq. 10).
+
+    Parameters
+    ----------
+    breakpoints_nm : array_like, shape (m + 1,)
+        Strictly increasing torque breakpoints :math:`b_0 … b_m` [N·m].
+    compliances_rad_per_nm : array_like, shape (m,)
+        Compliance :math:`\\alpha_j \\ge 0` of each segment [rad/(N·m)].
+
+    Notes
+    -----
+    :math:`\\delta_s(\\tau) = \\int_0^\\tau \\alpha(s)\\,ds`, so the spring is
+    conservative and :math:`\\delta_s(0) = 0`. With every
+    :math:`\\alpha_j > 0` it is invertible, as Sec. II-A.1 requires.
+    """
+
+    breakpoints_nm: np.ndarray
+    compliances_rad_per_nm: np.ndarray
+
+    def __post_init__(self):
+        b = as_array("breakpoints_nm", self.breakpoints_nm, min_length=2)
+        a = as_array("compliances_rad_per_nm", self.compliances_rad_per_nm, min_length=1)
+        if np.any(np.diff(b) <= 0):
+            raise ValueError(f"breakpoints_nm must be strictly increasing, got {b.tolist()}")
+        if a.size != b.size - 1:
+            raise ValueError(
+                f"compliances_rad_per_nm needs one value per segment: {b.size - 1} segments from "
+                f"breakpoints_nm, got {a.size} compliances"
+            )
+        if np.any(a < 0):
+            raise ValueError(f"compliances_rad_per_nm must be non-negative, got {a.tolist()}")
+        object.__setattr__(self, "breakpoints_nm", b)
+        object.__setattr__(self, "compliances_rad_per_nm", a)
+
+    @property
+    def n_segments(self) -> int:
+        """Number of segments :math:`m`."""
+        return int(self.compliances_rad_per_nm.size)
+
+    @classmethod
+    def uniform(cls, torque_min_nm: float, torque_max_nm: float, compliances_rad_per_nm) -> "PiecewiseLinearSpring":
+        """Segments of equal width over ``[torque_min_nm, torque_max_nm]``."""
+        a = as_array("compliances_rad_per_nm", compliances_rad_per_nm)
+        if not torque_max_nm > torque_min_nm:
+            raise ValueError(f"torque_max_nm must exceed torque_min_nm, got {torque_min_nm!r}, {torque_max_nm!r}")
+        return cls(np.linspace(torque_min_nm, torque_max_nm, a.size + 1), a)
+
+    def compliance_at(self, torque_nm) -> np.ndarray:
+        """Compliance of the segment that holds each torque [rad/(N·m)]."""
+        return segment_matrix(torque_nm, self.breakpoints_nm) @ self.compliances_rad_per_nm
+
+    def elongation_rad(self, torque_nm) -> np.ndarray:
+        """Elongation :math:`\\delta_s(\\tau)` [rad], zero at zero torque."""
+        return elongation_matrix(torque_nm, self.breakpoints_nm) @ self.compliances_rad_per_nm
+
+    def elongation_matrix(self, torque_nm) -> np.ndarray:
+        """``A`` with ``elongation_rad(τ) = A @ compliances`` (see :func:`elongation_matrix`)."""
+        return elongation_matrix(torque_nm, self.breakpoints_nm)
+
+    def segment_matrix(self, torque_nm) -> np.ndarray:
+        """Indicator of each torque's segment (see :func:`segment_matrix`)."""
+        return segment_matrix(torque_nm, self.breakpoints_nm)
+
+    def torque_nm(self, elongation_rad) -> np.ndarray:
+        """Inverse map, elongation to torque [N·m]; needs every compliance > 0."""
+        if np.any(self.compliances_rad_per_nm <= 0):
+            raise ValueError("compliances_rad_per_nm has a zero segment: the spring is not invertible there")
+        d = np.asarray(as_array("elongation_rad", np.atleast_1d(elongation_rad)), dtype=float)
+        tb = self.breakpoints_nm
+        db = self.elongation_rad(tb)
+        a = self.compliances_rad_per_nm
+        out = np.interp(d, db, tb)
+        below, above = d < db[0], d > db[-1]
+        out[below] = tb[0] + (d[below] - db[0]) / a[0]
+        out[above] = tb[-1] + (d[above] - db[-1]) / a[-1]
+        return out
+
+    def energy_j(self, torque_nm) -> np.ndarray:
+        """Stored complementary elastic energy :math:`\\int_0^\\tau \\delta\\,d\\tau` [J]."""
+        tau = _torque_array(torque_nm)
+        grid = np.union1d(self.breakpoints_nm, [0.0])
+        out = np.empty_like(tau)
+        for i, t in enumerate(tau):
+            pts = np.sort(np.concatenate([[0.0, t], grid[(grid > min(0, t)) & (grid < max(0, t))]]))
+            d = self.elongation_rad(pts)
+            e = np.trapezoid(d, pts)
+            out[i] = e
+        return out
+
+
+def as_spring(spring):
+    """Accept a spring object or a bare compliance [rad/(N·m)]."""
+    if isinstance(spring, (LinearSpring, PiecewiseLinearSpring)):
+        return spring
+    if isinstance(spring, (int, float, np.floating, np.integer)) and not isinstance(spring, bool):
+        return LinearSpring(float(spring))
+    raise TypeError(
+        f"spring must be a LinearSpring, a PiecewiseLinearSpring or a compliance in rad/(N·m), "
+        f"got {type(spring).__name__} {spring!r}"
+    )

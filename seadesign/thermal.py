@@ -1,0 +1,185 @@
+"""Thermal model of the motor winding (eq. 6, Fig. 2, Fig. 5).
+
+Two nodes, winding :math:`T_w` and housing :math:`T_h`, driven by Joule heat
+:math:`P_{loss} = i_m^2 R_m(T_w)` with
+:math:`R_m = R_{m@a}(1 + \\alpha_{Cu}(T_w - T_a))`:
+
+.. math::
+    P_{loss} = \\frac{T_w - T_h}{R_{wh}} + C_{wa}\\frac{d(T_w - T_a)}{dt},\\qquad
+    \\frac{T_w - T_h}{R_{wh}} = \\frac{T_h - T_a}{R_{ha}} + C_{ha}\\frac{d(T_h - T_a)}{dt}.
+
+With the current held over each sample interval (zero-order hold) the
+network is linear in the temperature rise, so :func:`winding_temperature`
+propagates it *exactly* with the matrix exponential of each interval: it is as
+accurate for a 300 Hz log as for one step of an hour at constant current.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import expm
+
+from ._checks import as_array, as_float, as_int, as_nonnegative, as_positive, same_length
+from .parameters import ActuatorParams, ThermalParams
+
+__all__ = ["ThermalResult", "winding_temperature", "winding_temperature_constant_current", "steady_state_temperature"]
+
+
+@dataclass(frozen=True, eq=False)
+class ThermalResult:
+    """Temperatures over time.
+
+    Attributes
+    ----------
+    time_s : ndarray
+        Sample times [s].
+    winding_c, housing_c : ndarray
+        Winding and housing temperature [°C].
+    resistance_ohm : ndarray
+        Winding resistance at each sample [Ω].
+    """
+
+    time_s: np.ndarray
+    winding_c: np.ndarray
+    housing_c: np.ndarray
+    resistance_ohm: np.ndarray
+
+    @property
+    def max_rise_k(self) -> float:
+        """Largest winding temperature change from the first sample [K]."""
+        return float(np.max(np.abs(self.winding_c - self.winding_c[0])))
+
+
+def _system(u_a2, r0, th: ThermalParams):
+    """Continuous-time matrices (A, B) for the temperature rise, per input u = i²."""
+    u = np.atleast_1d(u_a2)
+    n = u.size
+    A = np.zeros((n, 3, 3))
+    A[:, 0, 0] = (u * r0 * th.copper_coefficient_per_k - 1.0 / th.r_wh_k_per_w) / th.c_wa_j_per_k
+    A[:, 0, 1] = 1.0 / (th.r_wh_k_per_w * th.c_wa_j_per_k)
+    A[:, 1, 0] = 1.0 / (th.r_wh_k_per_w * th.c_ha_j_per_k)
+    A[:, 1, 1] = -(1.0 / th.r_wh_k_per_w + 1.0 / th.r_ha_k_per_w) / th.c_ha_j_per_k
+    A[:, 0, 2] = u * r0 / th.c_wa_j_per_k  # input column (augmented state 1)
+    return A
+
+
+def winding_temperature(
+    time_s,
+    current_a,
+    actuator: ActuatorParams,
+    thermal: ThermalParams,
+    initial_winding_c: float | None = None,
+    initial_housing_c: float | None = None,
+) -> ThermalResult:
+    """Winding and housing temperature from a current trace (eq. 6).
+
+    Parameters
+    ----------
+    time_s : array_like
+        Increasing sample times [s] (need not be uniform).
+    current_a : array_like
+        Motor (q-axis) current at each sample [A]; held until the next sample.
+    actuator : ActuatorParams
+        Gives the winding resistance at ambient :math:`R_{m@a}` [Ω].
+    thermal : ThermalParams
+        The thermal network and ambient temperature.
+    initial_winding_c, initial_housing_c : float, optional
+        Initial temperatures [°C]; ambient by default.
+
+    Returns
+    -------
+    ThermalResult
+    """
+    t = as_array("time_s", time_s, min_length=1)
+    i = as_array("current_a", current_a, min_length=1)
+    same_length(time_s=t, current_a=i)
+    if not isinstance(actuator, ActuatorParams):
+        raise TypeError(f"actuator must be an ActuatorParams, got {type(actuator).__name__}")
+    if not isinstance(thermal, ThermalParams):
+        raise TypeError(f"thermal must be a ThermalParams, got {type(thermal).__name__}")
+    h = np.diff(t)
+    if np.any(h <= 0):
+        k = int(np.flatnonzero(h <= 0)[0])
+        raise ValueError(f"time_s must be strictly increasing; time_s[{k}]={t[k]!r}, time_s[{k + 1}]={t[k + 1]!r}")
+    ta = thermal.ambient_temperature_c
+    xw0 = 0.0 if initial_winding_c is None else as_float("initial_winding_c", initial_winding_c) - ta
+    xh0 = 0.0 if initial_housing_c is None else as_float("initial_housing_c", initial_housing_c) - ta
+    r0 = actuator.resistance_ohm
+    x = np.empty((t.size, 2))
+    x[0] = (xw0, xh0)
+    if t.size > 1:
+        u = i[:-1] ** 2
+        # Exact zero-order-hold transition of the augmented system [x; 1].
+        unique_u, inverse = np.unique(np.round(u, 12), return_inverse=True)
+        unique_h, inverse_h = np.unique(np.round(h, 12), return_inverse=True)
+        if unique_u.size * unique_h.size <= 4 * u.size:
+            A = _system(unique_u, r0, thermal)
+            Phi = expm(A[:, None, :, :] * unique_h[None, :, None, None])
+            step = Phi[inverse, inverse_h]
+        else:
+            step = expm(_system(u, r0, thermal) * h[:, None, None])
+        state = np.array([xw0, xh0, 1.0])
+        for k in range(u.size):
+            state = step[k] @ state
+            x[k + 1] = state[:2]
+    if not np.all(np.isfinite(x)):
+        raise ValueError("the winding temperature diverged (thermal runaway); lower current_a")
+    winding = ta + x[:, 0]
+    return ThermalResult(
+        time_s=t,
+        winding_c=winding,
+        housing_c=ta + x[:, 1],
+        resistance_ohm=r0 * (1.0 + thermal.copper_coefficient_per_k * x[:, 0]),
+    )
+
+
+def winding_temperature_constant_current(
+    current_rms_a: float,
+    duration_s: float,
+    actuator: ActuatorParams,
+    thermal: ThermalParams,
+    n_points: int = 601,
+) -> ThermalResult:
+    """Temperatures under a constant (RMS) current, the shortcut of Fig. 5.
+
+    Parameters
+    ----------
+    current_rms_a : float
+        Constant current [A], e.g. the RMS of a sinusoidal trace.
+    duration_s : float
+        Simulated time [s].
+    n_points : int, default 601
+        Output samples (the result is exact at each, whatever their number).
+    """
+    i = as_nonnegative("current_rms_a", current_rms_a)
+    d = as_positive("duration_s", duration_s)
+    n = as_int("n_points", n_points, minimum=2)
+    t = np.linspace(0.0, d, n)
+    return winding_temperature(t, np.full(n, i), actuator, thermal)
+
+
+def steady_state_temperature(current_a: float, actuator: ActuatorParams, thermal: ThermalParams) -> tuple[float, float]:
+    """Steady winding and housing temperature at a constant current [°C].
+
+    Notes
+    -----
+    At rest eq. 6 gives :math:`T_w - T_a = P(R_{wh} + R_{ha})` with
+    :math:`P = i^2R_{m@a}(1 + \\alpha_{Cu}(T_w - T_a))`, hence
+
+    .. math:: T_w - T_a = \\frac{i^2 R_{m@a}(R_{wh}+R_{ha})}{1 - \\alpha_{Cu} i^2 R_{m@a}(R_{wh}+R_{ha})}.
+
+    Raises ``ValueError`` when the denominator is not positive (no steady
+    state: thermal runaway).
+    """
+    i = as_nonnegative("current_a", current_a)
+    r_total = thermal.r_wh_k_per_w + thermal.r_ha_k_per_w
+    p0 = i**2 * actuator.resistance_ohm
+    denominator = 1.0 - thermal.copper_coefficient_per_k * p0 * r_total
+    if denominator <= 0:
+        raise ValueError(f"current_a={i!r} A has no thermal steady state (runaway: 1 - αCu·i²·R·ΣRth = {denominator:.3g})")
+    rise_w = p0 * r_total / denominator
+    power = p0 * (1 + thermal.copper_coefficient_per_k * rise_w)
+    rise_h = power * thermal.r_ha_k_per_w
+    return thermal.ambient_temperature_c + rise_w, thermal.ambient_temperature_c + rise_h
