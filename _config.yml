@@ -50,3 +50,5 @@ sphinx:
     suppress_warnings: ["mystnb.unknown_mime_type"]
     html_show_copyright: false
     nb_merge_streams: true
+    nitpick_ignore_regex:
+      - ["py:class", ".*"]
