@@ -152,7 +152,7 @@ class LoadTrajectory:
                 f"is followed by {self.time_s[i + 1]!r}"
             )
         dt = steps.mean()
-        if np.max(np.abs(steps - dt)) > 1e-6 * dt + 1e-12:
+        if np.max(np.abs(steps - dt)) > 1e-4 * dt + 1e-12:
             i = int(np.argmax(np.abs(steps - dt)))
             raise ValueError(
                 f"time_s must be uniformly sampled; step {i} is {steps[i]!r} s, the mean step is {dt!r} s"

@@ -1,0 +1,256 @@
+"""Reading bench logs and gait trajectories into tidy pandas frames and :class:`LoadTrajectory`.
+
+Bench logs follow one schema (``data/README.md``); :func:`load_bench` reads
+every log of a folder, checks it against the schema, and adds the computed
+columns the paper derives (spring torque, motor velocity and acceleration,
+supplied voltage from eq. 5). The same loader reads a real bench's logs in that
+schema (the ``true_*`` columns are optional: a real bench does not have them).
+
+:func:`gait_trajectory` reads the public gait-trajectory CSV layout
+(``knee_time, knee_position, …``; torques in N·m/kg) scaled by a body mass.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ._checks import as_int, as_positive
+from .parameters import ActuatorParams
+from .trajectories import LoadTrajectory, spectral_derivatives
+
+__all__ = [
+    "BENCH_COLUMNS",
+    "OPTIONAL_COLUMNS",
+    "SchemaError",
+    "bench_dir",
+    "read_log",
+    "load_bench",
+    "load_manifest",
+    "add_derived_columns",
+    "trial_trajectory",
+    "cycle_trajectories",
+    "gait_trajectory",
+]
+
+#: Required columns of a bench log, with their units.
+BENCH_COLUMNS = {
+    "frequency_hz": "Hz",
+    "stack_springs": "-",
+    "trial": "-",
+    "time_s": "s",
+    "reference_load_position_rad": "rad",
+    "reference_load_torque_nm": "N·m",
+    "motor_position_rad": "rad",
+    "load_position_rad": "rad",
+    "motor_current_a": "A",
+    "sensor_torque_nm": "N·m",
+}
+#: Columns only a simulation can log (hidden truth).
+OPTIONAL_COLUMNS = {"true_winding_temperature_c": "°C", "true_supply_voltage_v": "V"}
+
+GAIT_SUFFIXES = ("time", "position", "velocity", "acceleration", "torque", "torqueFirstDerivative",
+                 "torqueSecondDerivative")
+
+
+class SchemaError(ValueError):
+    """A log or CSV does not match the expected schema."""
+
+
+def bench_dir() -> Path:
+    """The committed simulated data set, ``data/bench`` beside the package."""
+    return Path(__file__).resolve().parents[1] / "data" / "bench"
+
+
+def load_manifest(folder=None) -> dict:
+    """The data set's ``manifest.json`` (generator configuration, seed, SHA-256 of each file)."""
+    folder = Path(folder) if folder is not None else bench_dir()
+    path = folder / "manifest.json"
+    if not path.is_file():
+        raise FileNotFoundError(f"no manifest.json in {folder}")
+    with open(path) as fh:
+        return json.load(fh)
+
+
+def read_log(path) -> pd.DataFrame:
+    """Read one bench log and check it against the schema.
+
+    Raises
+    ------
+    SchemaError
+        Naming the file and the missing, unexpected, non-numeric or
+        non-finite column, or a non-uniform time column.
+    """
+    path = Path(path)
+    try:
+        df = pd.read_csv(path)
+    except Exception as exc:  # pandas raises many kinds
+        raise SchemaError(f"{path.name}: not a readable CSV ({exc})") from None
+    missing = [c for c in BENCH_COLUMNS if c not in df.columns]
+    if missing:
+        raise SchemaError(f"{path.name}: missing column(s) {missing}; expected {list(BENCH_COLUMNS)}")
+    unexpected = [c for c in df.columns if c not in BENCH_COLUMNS and c not in OPTIONAL_COLUMNS]
+    if unexpected:
+        raise SchemaError(f"{path.name}: unexpected column(s) {unexpected}")
+    if len(df) < 8:
+        raise SchemaError(f"{path.name}: only {len(df)} rows")
+    for c in df.columns:
+        if not pd.api.types.is_numeric_dtype(df[c]):
+            raise SchemaError(f"{path.name}: column {c!r} is not numeric (dtype {df[c].dtype})")
+        bad = ~np.isfinite(df[c].to_numpy(dtype=float))
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise SchemaError(f"{path.name}: column {c!r} has {int(bad.sum())} non-finite value(s), first at row {i}: "
+                              f"{df[c].iloc[i]!r}")
+    for c in ("frequency_hz", "stack_springs", "trial"):
+        if df[c].nunique() != 1:
+            raise SchemaError(f"{path.name}: column {c!r} must be constant within a log")
+    t = df["time_s"].to_numpy()
+    steps = np.diff(t)
+    if np.any(steps <= 0) or np.max(np.abs(steps - steps.mean())) > 1e-3 * steps.mean():
+        raise SchemaError(f"{path.name}: time_s must be uniform and increasing (steps from {steps.min()!r} to {steps.max()!r} s); resample the log first")
+    return df
+
+
+def add_derived_columns(df: pd.DataFrame, stack_compliance_rad_per_nm: float, actuator: ActuatorParams,
+                        max_harmonic_per_cycle: int = 15) -> pd.DataFrame:
+    """Add the quantities the paper computes from a log.
+
+    * ``elongation_rad`` :math:`\\delta_s = q_l - q_m/r`;
+    * ``spring_torque_nm`` :math:`\\delta_s/\\alpha_{nominal}` (the stack's nominal compliance);
+    * ``motor_velocity_rad_per_s``, ``motor_acceleration_rad_per_s2``: spectral
+      derivatives of the motor encoder over the whole (periodic) log, keeping
+      harmonics up to ``max_harmonic_per_cycle`` times the load frequency (the
+      raw derivative of a 14-bit encoder at 300 Hz is dominated by quantisation);
+    * ``supply_voltage_v`` from eq. 5, :math:`v_s = i_m R_m + k_t\\dot q_m`, as the paper did;
+    * ``electrical_power_w`` :math:`i_m v_s`; ``cycle`` (0-based load cycle).
+    """
+    df = df.copy()
+    r = actuator.gear_ratio
+    f = float(df["frequency_hz"].iloc[0])
+    t = df["time_s"].to_numpy()
+    dt = float((t[-1] - t[0]) / (t.size - 1))
+    cycles = max(1, int(round(t.size * dt * f)))
+    df["elongation_rad"] = df["load_position_rad"] - df["motor_position_rad"] / r
+    df["spring_torque_nm"] = df["elongation_rad"] / stack_compliance_rad_per_nm
+    qm = df["motor_position_rad"].to_numpy()
+    _, v, a = spectral_derivatives(qm - np.linspace(0, 0, qm.size), dt, max_harmonic=cycles * max_harmonic_per_cycle)
+    df["motor_velocity_rad_per_s"] = v
+    df["motor_acceleration_rad_per_s2"] = a
+    df["supply_voltage_v"] = df["motor_current_a"] * actuator.resistance_ohm + actuator.torque_constant_nm_per_a * v
+    df["electrical_power_w"] = df["motor_current_a"] * df["supply_voltage_v"]
+    df["cycle"] = np.floor((t - t[0]) * f + 1e-9).astype(int)
+    return df
+
+
+def load_bench(folder=None, actuator: ActuatorParams | None = None, derived: bool = True,
+               compliances: dict | None = None) -> pd.DataFrame:
+    """Read every bench log of a folder into one tidy frame.
+
+    Parameters
+    ----------
+    folder : path, optional
+        Folder of ``*.csv.gz``/``*.csv`` logs (default: the committed
+        synthetic data set, :func:`bench_dir`).
+    actuator : ActuatorParams, optional
+        For the derived columns (Table I by default).
+    derived : bool, default True
+        Add :func:`add_derived_columns`.
+    compliances : dict, optional
+        ``{stack_springs: nominal compliance [rad/(N·m)]}``; read from the
+        folder's manifest by default (a real bench supplies its own).
+    """
+    folder = Path(folder) if folder is not None else bench_dir()
+    if not folder.is_dir():
+        raise FileNotFoundError(f"bench folder {folder} does not exist")
+    paths = sorted(list(folder.glob("*.csv.gz")) + list(folder.glob("*.csv")))
+    if not paths:
+        raise FileNotFoundError(f"no *.csv or *.csv.gz logs in {folder}")
+    act = actuator or ActuatorParams.table_i()
+    if derived and compliances is None:
+        man = load_manifest(folder)
+        compliances = {int(k): v["nominal_rad_per_nm"] for k, v in man["stack_compliances_rad_per_nm"].items()}
+    frames = []
+    for p in paths:
+        df = read_log(p)
+        if derived:
+            n = int(df["stack_springs"].iloc[0])
+            if n not in compliances:
+                raise SchemaError(f"{p.name}: no compliance known for stack_springs={n}; known: {sorted(compliances)}")
+            df = add_derived_columns(df, compliances[n], act)
+        frames.append(df)
+    out = pd.concat(frames, ignore_index=True)
+    return out.sort_values(["frequency_hz", "stack_springs", "trial", "time_s"], kind="stable").reset_index(drop=True)
+
+
+def trial_trajectory(log: pd.DataFrame, max_harmonic_per_cycle: int = 10, label: str = "") -> LoadTrajectory:
+    """The *measured* load trajectory of one trial (load encoder and spring torque).
+
+    Whole cycles are differentiated spectrally, keeping harmonics up to
+    ``max_harmonic_per_cycle`` times the load frequency.
+    """
+    f = float(log["frequency_hz"].iloc[0])
+    t = log["time_s"].to_numpy()
+    cycles = max(1, int(round(t.size * (t[1] - t[0]) * f)))
+    return LoadTrajectory.from_samples(t, log["load_position_rad"].to_numpy(), log["spring_torque_nm"].to_numpy(),
+                                       max_harmonic=cycles * max_harmonic_per_cycle, closure_tolerance=0.05,
+                                       label=label or f"measured {f:g} Hz")
+
+
+def cycle_trajectories(log: pd.DataFrame, max_harmonic: int = 10) -> list[LoadTrajectory]:
+    """One measured :class:`LoadTrajectory` per whole load cycle of a trial."""
+    out = []
+    for _, c in log.groupby("cycle", sort=True):
+        out.append(trial_trajectory(c, max_harmonic_per_cycle=max_harmonic))
+    return out
+
+
+def gait_trajectory(path, joint: str = "knee", body_mass_kg: float = 70.0, derivatives: str = "spectral",
+                    allow_open: bool = True, label: str | None = None) -> LoadTrajectory:
+    """Read a public gait-trajectory CSV into a :class:`LoadTrajectory`.
+
+    Parameters
+    ----------
+    path : path
+        CSV with columns ``{joint}_time, {joint}_position, {joint}_velocity,
+        {joint}_acceleration, {joint}_torque, {joint}_torqueFirstDerivative,
+        {joint}_torqueSecondDerivative`` (rad, s, N·m/kg; positive knee
+        flexion / ankle plantarflexion; load torques).
+    joint : {"knee", "ankle"}
+    body_mass_kg : float, default 70
+        Multiplies the mass-normalised torques [kg].
+    derivatives : {"spectral", "file"}
+        ``"spectral"`` re-differentiates one cycle with the FFT (consistent
+        with eq. 9's periodicity; an open cycle is closed by removing a linear
+        drift, with a warning); ``"file"`` uses the file's finite-difference
+        columns as published.
+    allow_open : bool, default True
+        With ``"spectral"``: close an open cycle (warn) rather than refuse.
+    """
+    if joint not in ("knee", "ankle"):
+        raise ValueError(f"joint must be 'knee' or 'ankle', got {joint!r}")
+    if derivatives not in ("spectral", "file"):
+        raise ValueError(f"derivatives must be 'spectral' or 'file', got {derivatives!r}")
+    m = as_positive("body_mass_kg", body_mass_kg)
+    path = Path(path)
+    df = pd.read_csv(path)
+    cols = [f"{joint}_{s}" for s in GAIT_SUFFIXES]
+    missing = [c for c in cols if c not in df.columns]
+    if missing:
+        raise SchemaError(f"{path.name}: missing gait column(s) {missing}")
+    for c in cols:
+        v = pd.to_numeric(df[c], errors="coerce").to_numpy(dtype=float)
+        if not np.all(np.isfinite(v)):
+            i = int(np.flatnonzero(~np.isfinite(v))[0])
+            raise SchemaError(f"{path.name}: column {c!r} has a non-finite or non-numeric value at row {i}: {df[c].iloc[i]!r}")
+    g = {s: df[f"{joint}_{s}"].to_numpy(dtype=float) for s in GAIT_SUFFIXES}
+    name = label or f"{path.stem} {joint} ({m:g} kg)"
+    if derivatives == "file":
+        return LoadTrajectory(g["time"], g["position"], g["velocity"], g["acceleration"], m * g["torque"],
+                              m * g["torqueFirstDerivative"], m * g["torqueSecondDerivative"], periodic=True, label=name)
+    return LoadTrajectory.from_samples(g["time"], g["position"], m * g["torque"], periodic=True,
+                                       allow_open=allow_open, label=name)
