@@ -124,6 +124,7 @@ def energy_convex(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> flo
     (The text of the paper prints the dropped Coulomb cross term without its
     factor 2; the expansion of :math:`\\tau_m^2` gives 2.)
     """
+    _check(traj, actuator)
     _warn_if_open(traj, "energy_convex")
     c = energy_coefficients(traj, actuator)
     alpha = compliance_samples(traj, spring)

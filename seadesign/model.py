@@ -36,22 +36,22 @@ __all__ = [
 ]
 
 
-def _check(traj, actuator):
+def _check(traj, actuator, need_actuator: bool = True):
     if not isinstance(traj, LoadTrajectory):
         raise TypeError(f"traj must be a LoadTrajectory, got {type(traj).__name__}")
-    if actuator is not None and not isinstance(actuator, ActuatorParams):
+    if (need_actuator or actuator is not None) and not isinstance(actuator, ActuatorParams):
         raise TypeError(f"actuator must be an ActuatorParams, got {type(actuator).__name__}")
 
 
 def compliance_samples(traj: LoadTrajectory, spring) -> np.ndarray:
     """Compliance :math:`\\alpha_{s,i}` at each sample's load torque [rad/(N·m)]."""
-    _check(traj, None)
+    _check(traj, None, need_actuator=False)
     return as_spring(spring).compliance_at(traj.torque_nm)
 
 
 def elongation_rad(traj: LoadTrajectory, spring) -> np.ndarray:
     """Spring elongation :math:`\\delta_s = f^{-1}(\\tau_l)` [rad] (eq. 3)."""
-    _check(traj, None)
+    _check(traj, None, need_actuator=False)
     return as_spring(spring).elongation_rad(traj.torque_nm)
 
 
