@@ -33,6 +33,7 @@ import numpy as np
 from ._checks import as_float, as_int, as_nonnegative, as_positive
 from .energy import energy_coefficients, energy_convex, energy_exact
 from .model import (
+    electrical_power_w,
     elongation_rad,
     motor_torque_nm,
     motor_velocity_rad_per_s,
@@ -127,6 +128,8 @@ class SpringDesign:
         Largest motor torque with friction (eq. 1) [N·m].
     peak_voltage_v : float
         Largest supply voltage magnitude (eq. 5, with friction) [V].
+    peak_power_w : float
+        Largest electrical power :math:`i_m v_s` (with friction) [W].
     constraints : dict
         ``name -> (value, bound)`` for every constraint imposed.
     active_constraints : tuple of str
@@ -149,6 +152,7 @@ class SpringDesign:
     peak_elongation_rad: float
     peak_torque_nm: float
     peak_voltage_v: float
+    peak_power_w: float
     constraints: dict
     active_constraints: tuple
     method: str
@@ -296,10 +300,34 @@ class _Constraint:
     kind: str
     bound: float
     p: float = math.inf
+    beta: float | None = None
 
 
-def _collect_constraints(actuator, max_velocity_rad_per_s, velocity_norm, max_elongation_rad, max_torque_nm, max_voltage_v):
+def _power_parts(con: _Constraint, d: "_TaskData"):
+    r"""Coefficients of the convex peak-power bound, per sample: k1 (Mt α + ct)² + k2 (Mv α + cv)² <= P.
+
+    From :math:`\tau\dot q \le (\beta\tau^2 + \dot q^2/\beta)/2` (AM–GM), so that
+    :math:`i v = \tau^2/k_m^2 + \tau\dot q \le (1/k_m^2 + \beta/2)\tau^2 + \dot q^2/(2\beta)`,
+    friction neglected; ``beta`` defaults to the rigid actuator's ratio of RMS motor velocity to RMS torque.
+    """
+    tr, act = d.traj, d.actuator
+    r = act.gear_ratio
+    Mt, ct = d.coef.gamma1[:, None] * d.S, d.coef.gamma2
+    Mv, cv = -r * tr.torque_rate_nm_per_s[:, None] * d.S, r * tr.velocity_rad_per_s
+    beta = con.beta
+    if beta is None:
+        beta = float(np.sqrt(np.mean(cv**2)) / max(np.sqrt(np.mean(ct**2)), 1e-300)) or 1.0
+    k1 = 1.0 / d.coef.km2 + beta / 2.0
+    k2 = 1.0 / (2.0 * beta)
+    return k1, k2, Mt, ct, Mv, cv
+
+
+def _collect_constraints(actuator, max_velocity_rad_per_s, velocity_norm, max_elongation_rad, max_torque_nm, max_voltage_v,
+                         max_power_w=None, power_bound_beta=None):
     cons = []
+    if max_power_w is not None:
+        beta = None if power_bound_beta is None else as_positive("power_bound_beta", power_bound_beta)
+        cons.append(_Constraint("max_power_w (convex bound)", "power", as_positive("max_power_w", max_power_w), beta=beta))
     if max_velocity_rad_per_s is not None and max_velocity_rad_per_s is not False:
         v = actuator.max_velocity_rad_per_s if max_velocity_rad_per_s is True else as_positive(
             "max_velocity_rad_per_s", max_velocity_rad_per_s)
@@ -342,6 +370,9 @@ def _affine_parts(con: _Constraint, d: _TaskData):
 
 
 def _constraint_value(con: _Constraint, d: _TaskData, alpha: np.ndarray) -> float:
+    if con.kind == "power":
+        k1, k2, Mt, ct, Mv, cv = _power_parts(con, d)
+        return float(np.max(k1 * (Mt @ alpha + ct) ** 2 + k2 * (Mv @ alpha + cv) ** 2))
     M, c = _affine_parts(con, d)
     y = M @ alpha + c
     if con.kind == "velocity":
@@ -456,11 +487,18 @@ def _piecewise_quadratic_argmin(a2, a1, z, wz, lo, hi):
     return lo if a1 > 0 else hi
 
 
-def _objective_1d(data, objective, alpha_values):
-    """Objective at an array of linear compliances (vectorised)."""
+def _objective_1d(data, objective, alpha_values, aggregate="sum"):
+    """Objective at an array of linear compliances (vectorised): weighted sum or weighted max over ``data``."""
+    each = _objective_1d_each(data, objective, alpha_values)
+    return each.max(axis=0) if aggregate == "max" else each.sum(axis=0)
+
+
+def _objective_1d_each(data, objective, alpha_values):
     alpha_values = np.atleast_1d(alpha_values).astype(float)
-    total = np.zeros(alpha_values.shape)
+    rows = []
     for d in data:
+        total = np.zeros(alpha_values.shape)
+        rows.append(total)
         w = d.task.weight
         c = d.coef
         a = alpha_values[None, :]
@@ -478,26 +516,26 @@ def _objective_1d(data, objective, alpha_values):
                 v = d.actuator.gear_ratio * np.abs(x)
                 val = v.max(axis=0) if p == math.inf else np.mean(v**p, axis=0) ** (1 / p)
                 total += w * ow * val
-    return total
+    return np.array(rows)
 
 
-def _solve_linear_exact(data, objective, interval):
+def _solve_linear_exact(data, objective, interval, aggregate="sum"):
     lo, hi = interval
     t0 = time.perf_counter()
-    energy_only = all(k in ("energy", "energy_frictionless") for k, w in objective.items() if w > 0)
+    energy_only = aggregate == "sum" and all(k in ("energy", "energy_frictionless") for k, w in objective.items() if w > 0)
     rms_only = all(k == ("velocity_norm", 2.0) for k, w in objective.items() if w > 0)
     if energy_only:
         a2, a1, _, z, wz = _linear_terms(data, objective, None)
         x = _piecewise_quadratic_argmin(a2, a1, z, wz, lo, hi)
         solver = "piecewise-quadratic"
-    elif rms_only and len(data) == 1:
+    elif rms_only and len(data) == 1 and aggregate == "sum":
         d = data[0]
         td, qd = d.coef.torque_rate, d.coef.load_velocity
         x = float(np.sum(qd * td) / np.sum(td**2)) if np.any(td) else lo
         x = min(max(x, lo), hi)
         solver = "least-squares"
     else:
-        x = _convex_scalar_min(lambda a: _objective_1d(data, objective, np.array([a]))[0], data, lo, hi)
+        x = _convex_scalar_min(lambda a: _objective_1d(data, objective, np.array([a]), aggregate)[0], data, lo, hi)
         solver = "convex-scalar"
     return x, solver, time.perf_counter() - t0
 
@@ -528,12 +566,14 @@ def _convex_scalar_min(f, data, lo, hi):
 
 
 # ---------------------------------------------------------------------------- cvxpy program
-def _cvxpy_program(data, objective, constraints, scales, m, lower, upper):
+def _cvxpy_program(data, objective, constraints, scales, m, lower, upper, obj_data=None, aggregate="sum"):
     import cvxpy as cp
 
     alpha = cp.Variable(m, name="compliance")
     terms = []
-    for d in data:
+    per_scenario = []
+    for d in (obj_data if obj_data is not None else data):
+        first = len(terms)
         w = d.task.weight
         c = d.coef
         G1 = c.gamma1[:, None] * d.S
@@ -562,10 +602,16 @@ def _cvxpy_program(data, objective, constraints, scales, m, lower, upper):
                     terms.append(w * ow * cp.norm(x, "inf"))
                 else:
                     terms.append(w * ow * cp.norm(x, p) / n ** (1 / p))
+        per_scenario.append(cp.sum(terms[first:]) if len(terms) - first > 1 else terms[first])
     named = []
     for con in constraints:
         group = []
         for d in data:
+            if con.kind == "power":
+                k1, k2, Mt, ct, Mv, cv = _power_parts(con, d)
+                for s in scales:
+                    group.append(k1 * cp.square((s * Mt) @ alpha + ct) + k2 * cp.square((s * Mv) @ alpha + cv) <= con.bound)
+                continue
             M, c0 = _affine_parts(con, d)
             for s in scales:
                 y = (s * M) @ alpha + c0
@@ -579,13 +625,17 @@ def _cvxpy_program(data, objective, constraints, scales, m, lower, upper):
     if upper is not None:
         bounds.append(alpha <= upper)
     named.append(("compliance bounds", bounds))
-    return alpha, cp.Minimize(cp.sum(terms) if len(terms) > 1 else terms[0]), named
+    if aggregate == "max":
+        objective_expr = cp.maximum(*per_scenario) if len(per_scenario) > 1 else per_scenario[0]
+    else:
+        objective_expr = cp.sum(terms) if len(terms) > 1 else terms[0]
+    return alpha, cp.Minimize(objective_expr), named
 
 
-def _solve_cvxpy(data, objective, constraints, scales, m, lower, upper, solver):
+def _solve_cvxpy(data, objective, constraints, scales, m, lower, upper, solver, obj_data=None, aggregate="sum"):
     import cvxpy as cp
 
-    alpha, obj, named = _cvxpy_program(data, objective, constraints, scales, m, lower, upper)
+    alpha, obj, named = _cvxpy_program(data, objective, constraints, scales, m, lower, upper, obj_data, aggregate)
     flat = [c for _, group in named for c in group]
     prob = cp.Problem(obj, flat)
     solver = solver or "CLARABEL"
@@ -641,9 +691,12 @@ def design_spring(
     max_elongation_rad: float | None = None,
     max_torque_nm=None,
     max_voltage_v=None,
+    max_power_w: float | None = None,
+    power_bound_beta: float | None = None,
     min_compliance_rad_per_nm: float = 0.0,
     max_compliance_rad_per_nm: float | None = None,
     compliance_tolerance: float = 0.0,
+    aggregate: str = "sum",
     method: str = "auto",
     solver: str | None = None,
 ) -> SpringDesign:
@@ -694,9 +747,21 @@ def design_spring(
         ``True`` uses the supply voltage.
     min_compliance_rad_per_nm, max_compliance_rad_per_nm : float, optional
         Bounds on every compliance [rad/(N·m)] (0 and none by default).
+    max_power_w : float, optional
+        Bound on the peak electrical power [W] through the convex upper
+        bound :math:`i v \\le (1/k_m^2 + \\beta/2)\\tau_m^2 + \\dot q_m^2/(2\\beta)`
+        (AM–GM, friction neglected): a spring that meets it meets the true
+        peak power bound (conservative).
+    power_bound_beta : float, optional
+        The :math:`\\beta` of that bound [rad/(s·N·m)]; default: ratio of RMS motor velocity
+        to RMS motor torque of a rigid actuator.
     compliance_tolerance : float, default 0
         Relative manufacturing tolerance ``x``: every constraint must hold
-        for the compliance scaled by ``1 - x`` and ``1 + x`` (robust design).
+        for the compliance scaled by ``1 - x`` and ``1 + x``, and the
+        objective is evaluated at both ends (robust design).
+    aggregate : {"sum", "max"}, default "sum"
+        How task (and tolerance) objectives combine: weighted sum
+        (expected energy) or weighted maximum (worst case; still convex).
     method : {"auto", "exact", "cvxpy"}
         ``"auto"`` uses the exact solver for a linear spring and CVXPY
         otherwise.
@@ -730,6 +795,8 @@ def design_spring(
             f"max_compliance_rad_per_nm={upper!r} is below min_compliance_rad_per_nm={lower!r}",
             ["min_compliance_rad_per_nm", "max_compliance_rad_per_nm"],
         )
+    if aggregate not in ("sum", "max"):
+        raise ValueError(f"aggregate must be 'sum' or 'max', got {aggregate!r}")
     tol = as_nonnegative("compliance_tolerance", compliance_tolerance)
     if tol >= 1:
         raise ValueError(f"compliance_tolerance must be below 1, got {tol!r}")
@@ -745,7 +812,8 @@ def design_spring(
         breakpoints = np.array([-1.0, 1.0])  # a single segment: the indicator is all ones
     data = _task_data(tasks, actuator, breakpoints)
     cons = _collect_constraints(actuator, max_velocity_rad_per_s, velocity_norm, max_elongation_rad, max_torque_nm,
-                                max_voltage_v)
+                                max_voltage_v, max_power_w, power_bound_beta)
+    obj_data = _scenario_data(data, scales, aggregate)
 
     use_exact = segments == 1 and method in ("auto", "exact")
     if use_exact:
@@ -755,9 +823,12 @@ def design_spring(
         for con in cons:
             lo, hi = -np.inf, np.inf
             for d in data:
-                M, c0 = _affine_parts(con, d)
                 for s in scales:
-                    a, b = _interval_norm((s * M)[:, 0], c0, con.bound, con.p)
+                    if con.kind == "power":
+                        a, b = _interval_power(con, d, s)
+                    else:
+                        M, c0 = _affine_parts(con, d)
+                        a, b = _interval_norm((s * M)[:, 0], c0, con.bound, con.p)
                     lo, hi = max(lo, a), min(hi, b)
             if not lo <= hi:
                 raise InfeasibleDesignError(
@@ -769,24 +840,62 @@ def design_spring(
         if lo > hi * (1 + 1e-12) + 1e-15:
             shown = "; ".join(f"{n} needs [{a:.6g}, {b:.6g}] rad/(N·m)" for n, a, b in intervals if n in (lo_name, hi_name))
             raise InfeasibleDesignError(f"no compliance satisfies the constraints: {shown}", [lo_name, hi_name])
-        x, solver_used, elapsed = _solve_linear_exact(data, obj, (lo, hi))
+        x, solver_used, elapsed = _solve_linear_exact(obj_data, obj, (lo, hi), aggregate)
         alpha = np.array([x])
         spring = LinearSpring(x)
         mname, status = "exact", "optimal"
     else:
-        alpha, solver_used, status, elapsed = _solve_cvxpy(data, obj, cons, scales, segments, lower, upper, solver)
+        alpha, solver_used, status, elapsed = _solve_cvxpy(data, obj, cons, scales, segments, lower, upper, solver,
+                                                           obj_data, aggregate)
         if segments == 1:
             spring = LinearSpring(float(alpha[0]))
         else:
             spring = PiecewiseLinearSpring(breakpoints, alpha)
         mname = "cvxpy"
-    return _report(spring, alpha, data, obj, cons, scales, mname, solver_used, status, elapsed)
+    return _report(spring, alpha, data, obj, cons, scales, mname, solver_used, status, elapsed, obj_data, aggregate)
 
 
-def _report(spring, alpha, data, obj, cons, scales, method, solver, status, elapsed):
+def _scenario_data(data, scales, aggregate):
+    """Objective scenarios: each task at each compliance scale (its coefficients scaled)."""
+    import dataclasses as dc
+
+    if scales == [1.0]:
+        return data
+    out = []
+    for d in data:
+        for s in scales:
+            coef = dc.replace(d.coef, gamma1=s * d.coef.gamma1, torque_rate=s * d.coef.torque_rate)
+            w = d.task.weight / (len(scales) if aggregate == "sum" else 1.0)
+            out.append(_TaskData(Task(d.task.trajectory, w, d.task.actuator, d.task.name), d.actuator, d.S, d.A_ext, coef))
+    return out
+
+
+def _interval_power(con, d, s):
+    k1, k2, Mt, ct, Mv, cv = _power_parts(con, d)
+    mt, mv = s * Mt[:, 0], s * Mv[:, 0]
+    A = k1 * mt**2 + k2 * mv**2
+    B = 2 * (k1 * mt * ct + k2 * mv * cv)
+    C = k1 * ct**2 + k2 * cv**2 - con.bound
+    lo, hi = -np.inf, np.inf
+    flat = A <= 0
+    if np.any(flat & (C > 0)):
+        return np.inf, -np.inf
+    disc = B**2 - 4 * A * C
+    q = ~flat
+    if np.any(disc[q] < 0):
+        return np.inf, -np.inf
+    root = np.sqrt(np.maximum(disc[q], 0))
+    if np.any(q):
+        lo = float(np.max((-B[q] - root) / (2 * A[q])))
+        hi = float(np.min((-B[q] + root) / (2 * A[q])))
+    return lo, hi
+
+
+def _report(spring, alpha, data, obj, cons, scales, method, solver, status, elapsed, obj_data=None, aggregate="sum"):
+    obj_data = data if obj_data is None else obj_data
     per_task = []
     e_cvx = e_ex = 0.0
-    pk_v = rms_v = pk_d = pk_t = pk_u = 0.0
+    pk_v = rms_v = pk_d = pk_t = pk_u = pk_p = 0.0
     for d in data:
         tr, act, w = d.traj, d.actuator, d.task.weight
         ec, ee = energy_convex(tr, act, spring), energy_exact(tr, act, spring)
@@ -807,6 +916,8 @@ def _report(spring, alpha, data, obj, cons, scales, method, solver, status, elap
         pk_d = max(pk_d, float(np.max(np.abs(elongation_rad(tr, spring)))))
         pk_t = max(pk_t, float(np.max(np.abs(motor_torque_nm(tr, act, spring)))))
         pk_u = max(pk_u, float(np.max(np.abs(supply_voltage_v(tr, act, spring)))))
+        pk_p = max(pk_p, float(np.max(electrical_power_w(tr, act, spring))))
+        entry["peak_power_w"] = float(np.max(electrical_power_w(tr, act, spring)))
     values = {}
     active = []
     for con in cons:
@@ -815,9 +926,9 @@ def _report(spring, alpha, data, obj, cons, scales, method, solver, status, elap
         if val >= con.bound * (1 - 1e-6):
             active.append(con.name)
     if isinstance(spring, LinearSpring):
-        objective_value = float(_objective_1d(data, obj, alpha)[0])
+        objective_value = float(_objective_1d(obj_data, obj, alpha, aggregate)[0])
     else:
-        objective_value = _objective_nonlinear(data, obj, alpha)
+        objective_value = _objective_nonlinear(obj_data, obj, alpha, aggregate)
     return SpringDesign(
         spring=spring,
         objective={_objective_label(k): w for k, w in obj.items()},
@@ -829,6 +940,7 @@ def _report(spring, alpha, data, obj, cons, scales, method, solver, status, elap
         peak_elongation_rad=pk_d,
         peak_torque_nm=pk_t,
         peak_voltage_v=pk_u,
+        peak_power_w=pk_p,
         constraints=values,
         active_constraints=tuple(active),
         method=method,
@@ -839,9 +951,10 @@ def _report(spring, alpha, data, obj, cons, scales, method, solver, status, elap
     )
 
 
-def _objective_nonlinear(data, obj, alpha):
-    total = 0.0
+def _objective_nonlinear(data, obj, alpha, aggregate="sum"):
+    totals = []
     for d in data:
+        total = 0.0
         c, w = d.coef, d.task.weight
         a = d.S @ alpha
         x = c.load_velocity - c.torque_rate * a
@@ -853,4 +966,5 @@ def _objective_nonlinear(data, obj, alpha):
                 total += w * ow * c.dt_s * per.sum()
             else:
                 total += w * ow * _velocity_norm_value(d.actuator.gear_ratio * x, key[1])
-    return float(total)
+        totals.append(total)
+    return float(max(totals) if aggregate == "max" else sum(totals))

@@ -1,0 +1,130 @@
+"""Figures of the book (matplotlib and seaborn); each function draws on the axes it is given."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .energy import energy_convex_curve, energy_exact_curve
+from .friction import motor_side_torque_nm, spring_side_torque_nm
+
+__all__ = ["use_style", "plot_energy_curves", "plot_thermal", "plot_torque_model", "plot_figure7", "plot_spring_curves", "table_text",
+           "SYNTHETIC_NOTE"]
+
+#: Appended to every title of a figure drawn from the simulated bench.
+SYNTHETIC_NOTE = "synthetic data (simulated bench)"
+
+
+def use_style():
+    """A quiet, print-friendly style for the book's figures."""
+    import matplotlib as mpl
+    import seaborn as sns
+
+    sns.set_theme(context="notebook", style="whitegrid", palette="colorblind")
+    mpl.rcParams.update({"figure.dpi": 96, "savefig.dpi": 150, "figure.figsize": (7.5, 4.0), "axes.titlesize": 11})
+
+
+def plot_energy_curves(ax, traj, actuator, compliances_rad_per_nm, per_cycle: float = 1.0):
+    """Exact (eq. 8) and convex (eq. 9) energy against compliance, with and without Coulomb friction."""
+    x = np.asarray(compliances_rad_per_nm)
+    nf = actuator.replace(coulomb_nm=0.0)
+    ax.plot(1e3 * x, energy_exact_curve(traj, actuator, x) / per_cycle, label="exact, eq. 8 (with µt)")
+    ax.plot(1e3 * x, energy_convex_curve(traj, actuator, x) / per_cycle, "--", label="convex, eq. 9 (with µt)")
+    ax.plot(1e3 * x, energy_convex_curve(traj, nf, x) / per_cycle, ":", label="µt = 0 (eq. 8 = eq. 9)")
+    ax.set_xlabel("compliance α [mrad/(N·m)]")
+    ax.set_ylabel("motor energy per cycle [J]")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def plot_thermal(ax, result, rms_result, ambient_c: float, title: str = ""):
+    """Fig. 5: winding temperature from the measured current and from its constant RMS value."""
+    ax.plot(result.time_s, result.winding_c - ambient_c, label="i_m (measured current)")
+    ax.plot(rms_result.time_s, rms_result.winding_c - ambient_c, "--", label="RMS(i_m)")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("winding temperature rise [K]")
+    ax.set_title(title)
+    ax.legend(fontsize=8)
+    return ax
+
+
+def _phase_stats(phase, values, bins):
+    idx = np.clip((phase * bins).astype(int), 0, bins - 1)
+    df = pd.DataFrame({"b": idx, "v": values})
+    g = df.groupby("b")["v"]
+    return g.mean().to_numpy(), g.std(ddof=0).to_numpy()
+
+
+def plot_torque_model(ax, log: pd.DataFrame, fit, actuator, motor_viscous_nm_s_per_rad: float = 0.0, bins: int = 60,
+                      title: str = ""):
+    """Fig. 6: measured torque, eq. 12 (motor side) and eq. 13 (spring side), mean ± 2σ over cycles, vs phase."""
+    f = float(log["frequency_hz"].iloc[0])
+    phase = ((log["time_s"].to_numpy() * f) % 1.0)
+    v, a = log["motor_velocity_rad_per_s"].to_numpy(), log["motor_acceleration_rad_per_s2"].to_numpy()
+    series = {
+        "Futek (measured)": log["sensor_torque_nm"].to_numpy(),
+        "Motor, eq. 12": motor_side_torque_nm(log["motor_current_a"], v, a, actuator, motor_viscous_nm_s_per_rad),
+        "Spring, eq. 13": spring_side_torque_nm(log["spring_torque_nm"], v, actuator.gear_ratio, max(fit.coulomb_nm, 0),
+                                                max(fit.viscous_nm_s_per_rad, 0)),
+        "Inertia I_m q̈_m": actuator.inertia_kg_m2 * a,
+        "Viscous b q̇_m": fit.viscous_nm_s_per_rad * v,
+    }
+    x = (np.arange(bins) + 0.5) / bins * 100
+    for (name, y), style in zip(series.items(), ["-", "--", "-.", ":", ":"]):
+        m, s = _phase_stats(phase, y, bins)
+        ax.plot(x, 1e3 * m, style, label=name)
+        ax.fill_between(x, 1e3 * (m - 2 * s), 1e3 * (m + 2 * s), alpha=0.2)
+    ax.set_xlabel("load cycle [%]")
+    ax.set_ylabel("torque [mN·m]")
+    ax.set_title(title)
+    ax.legend(fontsize=7, ncol=2)
+    return ax
+
+
+def plot_figure7(axes, table: pd.DataFrame, optima: dict | None = None):
+    """Fig. 7: per-cycle energy per stack, electrical vs convex, as violins with min/max/mean lines."""
+    import seaborn as sns
+
+    freqs = sorted(table["frequency_hz"].unique())
+    long = table.melt(id_vars=["frequency_hz", "compliance_mrad_per_nm", "trial", "cycle"],
+                      value_vars=["electrical_j", "convex_j"], var_name="source", value_name="energy_j")
+    long["source"] = long["source"].map({"electrical_j": "Electrical (i·v)", "convex_j": "Convex (eq. 9)"})
+    long["compliance"] = long["compliance_mrad_per_nm"].map(lambda c: f"{c:.2f}")
+    order = [f"{c:.2f}" for c in sorted(table["compliance_mrad_per_nm"].unique())]
+    for ax, f in zip(np.atleast_1d(axes), freqs):
+        d = long[long.frequency_hz == f]
+        sns.violinplot(data=d, x="compliance", y="energy_j", hue="source", order=order, split=False, inner=None,
+                       cut=0, density_norm="width", ax=ax, linewidth=0.8)
+        for j, (src, off) in enumerate((("Electrical (i·v)", -0.2), ("Convex (eq. 9)", 0.2))):
+            for k, c in enumerate(order):
+                e = d[(d.source == src) & (d.compliance == c)]["energy_j"]
+                for val, lw in ((e.min(), 0.8), (e.max(), 0.8), (e.mean(), 1.6)):
+                    ax.hlines(val, k + off - 0.12, k + off + 0.12, color="k", lw=lw)
+        if optima is not None and f in optima:
+            cs = np.array([float(c) for c in order])
+            pos = np.interp(optima[f], cs, np.arange(len(cs)))
+            ax.axvline(pos, color="C3", ls="--", lw=1, label=f"optimum {optima[f]:.2f}")
+        ax.set_title(f"{f:g} Hz — {SYNTHETIC_NOTE}")
+        ax.set_xlabel("compliance [mrad/(N·m)]")
+        ax.set_ylabel("energy per cycle [J]")
+        ax.legend(fontsize=7, loc="upper center")
+    return axes
+
+
+def plot_spring_curves(ax, springs: dict, torque_nm):
+    """Elongation against torque for several springs (``{label: spring}``)."""
+    tau = np.linspace(np.min(torque_nm), np.max(torque_nm), 400)
+    for label, sp in springs.items():
+        ax.plot(tau, np.degrees(sp.elongation_rad(tau)), label=label)
+    ax.set_xlabel("spring torque [N·m]")
+    ax.set_ylabel("elongation [deg]")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def table_text(df: pd.DataFrame, digits: int = 3, index: bool = False) -> str:
+    """A frame as fixed-width text, rounded (and without negative zeros) so that printed numbers are stable."""
+    out = df.copy()
+    num = out.select_dtypes("number").columns
+    out[num] = out[num].round(digits) + 0.0
+    return out.to_string(index=index)

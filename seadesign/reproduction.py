@@ -1,0 +1,334 @@
+"""The paper's quantitative claims recomputed from the (synthetic) bench data.
+
+Each function returns plain numbers or tidy frames; the notebooks plot them
+and :func:`scorecard` lists every claim beside the paper's value. Nothing here
+is typed in from the paper except the paper's own values, which are kept in
+:data:`PAPER` with the section they come from.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+from scipy.optimize import brentq
+
+from . import data as _data
+from .design import design_spring
+from .energy import electrical_energy_per_cycle, energy_convex
+from .friction import identify_friction, motor_side_torque_nm, spring_side_torque_nm
+from .parameters import ActuatorParams, ThermalParams
+from .thermal import winding_temperature, winding_temperature_constant_current
+from .trajectories import LoadTrajectory
+
+__all__ = [
+    "PAPER",
+    "thermal_check",
+    "hour_at_current",
+    "friction_check",
+    "optimal_compliances",
+    "figure7_table",
+    "figure7_shape",
+    "scorecard",
+]
+
+#: The paper's quantitative claims (value, unit, where).
+PAPER = {
+    "optimal_compliance_mrad_per_nm": (8.1, "mrad/(N·m)", "Sec. III-C, Fig. 7"),
+    "max_winding_change_k": (2.0, "K (upper bound)", "Sec. III-A"),
+    "rms_current_a": (1.25, "A", "Fig. 5 caption"),
+    "hour_temperature_c": (106.0, "°C", "Fig. 5 caption (8.5 A RMS, 60 min)"),
+    "hour_current_a": (8.5, "A", "Fig. 5 caption"),
+    "rms_eq12_4hz_mnm": (53.0, "mN·m", "Sec. III-B"),
+    "rms_eq13_4hz_mnm": (39.0, "mN·m", "Sec. III-B"),
+    "rms_eq12_1hz_mnm": (16.0, "mN·m", "Sec. III-B"),
+    "rms_eq13_1hz_mnm": (10.5, "mN·m", "Sec. III-B"),
+    "coulomb_nm": (0.036, "N·m", "Table I"),
+    "viscous_nm_s_per_rad": (3.61e-3, "N·m·s/rad", "Table I"),
+}
+
+
+def _runs(bench: pd.DataFrame):
+    return bench.groupby(["frequency_hz", "stack_springs", "trial"], sort=True)
+
+
+def thermal_check(bench: pd.DataFrame, actuator: ActuatorParams, thermal: ThermalParams) -> dict:
+    """Winding temperature from each trial's measured current (eq. 6, Sec. III-A).
+
+    Returns
+    -------
+    dict
+        ``per_trial`` (frame: frequency, stack, trial, RMS current, largest
+        change from the measured current, from the constant RMS current, and the
+        simulation's true change), ``hottest`` (the key of the trial with the
+        highest RMS current), ``trace`` and ``rms_trace`` (its
+        :class:`~seadesign.thermal.ThermalResult` for the measured and the RMS current).
+    """
+    rows = []
+    for key, g in _runs(bench):
+        i = g["motor_current_a"].to_numpy()
+        t = g["time_s"].to_numpy()
+        res = winding_temperature(t, i, actuator, thermal)
+        rms = float(np.sqrt(np.mean(i**2)))
+        res_rms = winding_temperature(t, np.full(t.size, rms), actuator, thermal)
+        row = dict(zip(["frequency_hz", "stack_springs", "trial"], key))
+        row.update(rms_current_a=rms, max_change_k=res.max_rise_k, max_change_rms_k=res_rms.max_rise_k,
+                   duration_s=float(t[-1] - t[0] + (t[1] - t[0])))
+        if "true_winding_temperature_c" in g:
+            tw = g["true_winding_temperature_c"].to_numpy()
+            row["true_max_change_k"] = float(np.max(np.abs(tw - thermal.ambient_temperature_c)))
+        rows.append(row)
+    per = pd.DataFrame(rows)
+    hot = per.loc[per["rms_current_a"].idxmax()]
+    key = (hot["frequency_hz"], hot["stack_springs"], hot["trial"])
+    g = bench[(bench.frequency_hz == key[0]) & (bench.stack_springs == key[1]) & (bench.trial == key[2])]
+    t, i = g["time_s"].to_numpy(), g["motor_current_a"].to_numpy()
+    rms = float(np.sqrt(np.mean(i**2)))
+    return {
+        "per_trial": per,
+        "hottest": key,
+        "trace": winding_temperature(t, i, actuator, thermal),
+        "rms_trace": winding_temperature(t, np.full(t.size, rms), actuator, thermal),
+        "hottest_current": (t, i),
+    }
+
+
+def hour_at_current(actuator: ActuatorParams, thermal: ThermalParams, current_a: float = 8.5,
+                    duration_s: float = 3600.0, target_c: float = 106.0) -> dict:
+    """Winding temperature after an hour at a constant RMS current, and what would give the paper's value.
+
+    Returns the temperature with eq. 6 as written (resistance rising with
+    temperature), without the copper coefficient, the current that gives
+    ``target_c`` under eq. 6, and the ambient temperature that would.
+    """
+    def final(i, th=thermal):
+        return float(winding_temperature_constant_current(i, duration_s, actuator, th, n_points=2).winding_c[-1])
+
+    no_cu = thermal.replace(copper_coefficient_per_k=0.0)
+    current_for_target = brentq(lambda i: final(i) - target_c, 0.1, current_a * 2)
+    rise = final(current_a) - thermal.ambient_temperature_c
+    return {
+        "final_c": final(current_a),
+        "final_without_copper_coefficient_c": final(current_a, no_cu),
+        "current_for_target_a": current_for_target,
+        "ambient_for_target_c": target_c - rise,
+        "resistance_for_target_ohm": brentq(
+            lambda r: float(winding_temperature_constant_current(current_a, duration_s, actuator.replace(resistance_ohm=r),
+                                                                 thermal, n_points=2).winding_c[-1]) - target_c,
+            0.01, actuator.resistance_ohm),
+    }
+
+
+def friction_check(bench: pd.DataFrame, actuator: ActuatorParams, stack: int = 6, deadband_rad_per_s: float = 0.5,
+                   motor_viscous_nm_s_per_rad: float = 0.0) -> dict:
+    """Friction fit (eq. 13) on one stack's trials, and the RMS errors of eqs. 12 and 13 per frequency.
+
+    The fit uses every frequency of ``stack`` (the stiffest stack moves the
+    motor most). Eq. 12's motor-side viscous term uses
+    ``motor_viscous_nm_s_per_rad`` (0 by default: the paper lumps all viscous
+    friction into the transmission, Sec. III-B).
+    """
+    g = bench[bench.stack_springs == stack]
+    if g.empty:
+        raise ValueError(f"stack={stack!r}: no trials with that many springs in the data")
+    fit = identify_friction(g.sensor_torque_nm, g.spring_torque_nm, g.motor_velocity_rad_per_s, actuator.gear_ratio,
+                            velocity_deadband_rad_per_s=deadband_rad_per_s)
+    rows = []
+    for f, gf in g.groupby("frequency_hz"):
+        m13 = spring_side_torque_nm(gf.spring_torque_nm, gf.motor_velocity_rad_per_s, actuator.gear_ratio,
+                                    max(fit.coulomb_nm, 0.0), max(fit.viscous_nm_s_per_rad, 0.0))
+        m12 = motor_side_torque_nm(gf.motor_current_a, gf.motor_velocity_rad_per_s, gf.motor_acceleration_rad_per_s2,
+                                   actuator, motor_viscous_nm_s_per_rad)
+        y = gf.sensor_torque_nm.to_numpy()
+        rows.append({"frequency_hz": f, "rms_eq12_mnm": 1e3 * float(np.sqrt(np.mean((y - m12) ** 2))),
+                     "rms_eq13_mnm": 1e3 * float(np.sqrt(np.mean((y - m13) ** 2)))})
+    return {"fit": fit, "rms": pd.DataFrame(rows)}
+
+
+def optimal_compliances(bench: pd.DataFrame, actuator: ActuatorParams, frequencies_hz=None, solver_method: str = "auto"):
+    """Optimal linear compliance (eq. 9) per frequency, from the reference and from each measured trial.
+
+    Returns a frame with one row per trial: the optimum from the measured
+    trajectory, the measured position and torque amplitudes (first harmonic)
+    and their ratio, and the reference optimum (eq. 11 as commanded).
+    """
+    rows = []
+    for key, g in _runs(bench):
+        f = key[0]
+        if frequencies_hz is not None and f not in frequencies_hz:
+            continue
+        tr = _data.trial_trajectory(g)
+        best = design_spring(tr, actuator, method=solver_method)
+        n = tr.n_samples
+        cycles = int(round(n * tr.dt_s * f))
+        q1 = 2 * abs(np.fft.rfft(tr.position_rad)[cycles]) / n
+        t1 = 2 * abs(np.fft.rfft(tr.torque_nm)[cycles]) / n
+        ref = design_spring(LoadTrajectory.sinusoid(f), actuator, method=solver_method)
+        rows.append({"frequency_hz": f, "stack_springs": key[1], "trial": key[2],
+                     "optimum_measured_mrad_per_nm": 1e3 * best.compliance_rad_per_nm,
+                     "optimum_reference_mrad_per_nm": 1e3 * ref.compliance_rad_per_nm,
+                     "position_amplitude_rad": q1, "torque_amplitude_nm": t1,
+                     "amplitude_ratio_mrad_per_nm": 1e3 * q1 / t1})
+    return pd.DataFrame(rows)
+
+
+def figure7_table(bench: pd.DataFrame, actuator: ActuatorParams, compliances: dict) -> pd.DataFrame:
+    """Per-cycle energy of every trial: electrical (current × eq. 5 voltage) and convex (eq. 9).
+
+    ``compliances`` maps stack size to nominal compliance [rad/(N·m)]. The
+    convex prediction uses each cycle's measured load position and spring
+    torque, as the paper did.
+    """
+    rows = []
+    for (f, n, trial), g in _runs(bench):
+        e_el = electrical_energy_per_cycle(g.time_s, g.motor_current_a, g.supply_voltage_v, f)
+        alpha = compliances[int(n)]
+        for k, (c, tr) in enumerate(zip(e_el, _data.cycle_trajectories(g))):
+            rows.append({"frequency_hz": f, "stack_springs": int(n), "compliance_mrad_per_nm": 1e3 * alpha,
+                         "trial": int(trial), "cycle": k, "electrical_j": float(c),
+                         "convex_j": energy_convex(tr, actuator, alpha)})
+    return pd.DataFrame(rows)
+
+
+def figure7_shape(table: pd.DataFrame, optima: pd.DataFrame) -> pd.DataFrame:
+    """Per frequency: which stack has the least mean measured energy, is the mean curve convex, and where the optimum is."""
+    rows = []
+    for f, g in table.groupby("frequency_hz"):
+        m = g.groupby("compliance_mrad_per_nm")[["electrical_j", "convex_j"]].mean().sort_index()
+        x = m.index.to_numpy()
+        slopes = np.diff(m["electrical_j"].to_numpy()) / np.diff(x)
+        opt = optima[optima.frequency_hz == f]["optimum_measured_mrad_per_nm"].mean()
+        k = int(np.argmin(m["electrical_j"].to_numpy()))
+        neighbours = x[max(k - 1, 0)], x[min(k + 1, x.size - 1)]
+        rows.append({"frequency_hz": f, "best_stack_mrad_per_nm": float(x[k]),
+                     "best_convex_stack_mrad_per_nm": float(x[int(np.argmin(m["convex_j"].to_numpy()))]),
+                     "measured_curve_convex": bool(np.all(np.diff(slopes) >= 0)),
+                     "optimum_mrad_per_nm": float(opt),
+                     "optimum_between_neighbours": bool(neighbours[0] <= opt <= neighbours[1]),
+                     "mean_abs_error_pct": float(100 * np.mean(np.abs(g.convex_j - g.electrical_j) / g.electrical_j))})
+    return pd.DataFrame(rows)
+
+
+def _yes(flag: bool) -> str:
+    return "yes" if flag else "no"
+
+
+def scorecard(bench: pd.DataFrame, actuator: ActuatorParams, thermal: ThermalParams, compliances: dict,
+              synthetic: bool = True, sensor_noise: dict | None = None) -> pd.DataFrame:
+    """Every quantitative claim of the paper: paper value, ours, reproduced?, and the computed reason for any gap.
+
+    ``sensor_noise`` (``{"torque_sensor_noise_nm": σ, "current_noise_a": σ}``, from the data set's
+    manifest) lets the RMS-error rows split our residual into sensor noise and model error.
+    """
+    src = "synthetic bench" if synthetic else "bench"
+    rows = []
+    opt = optimal_compliances(bench, actuator)
+    for f, g in opt.groupby("frequency_hz"):
+        ours = g["optimum_measured_mrad_per_nm"]
+        ref = g["optimum_reference_mrad_per_nm"].iloc[0]
+        ratio = g["amplitude_ratio_mrad_per_nm"].mean()
+        ok = abs(ours.mean() - 8.1) <= 0.05
+        rows.append({
+            "claim": f"optimal compliance at {f:g} Hz [mrad/(N·m)]",
+            "paper": 8.1, "ours": round(float(ours.mean()), 2),
+            "reproduced": _yes(ok) if ok else "no (mechanism yes)",
+            "explanation": (
+                f"eq. 9 on the commanded eq. 11 gives {ref:.2f} exactly (motor at rest when α = 0.04/5); on the {src} "
+                f"logs the optimum tracks the measured amplitude ratio A_q/A_τ = {ratio:.2f} (mean over trials, "
+                f"range {ours.min():.2f}–{ours.max():.2f}): the load loop lets the position fall "
+                f"{100 * (1 - g['position_amplitude_rad'].mean() / 0.04):.1f} % short of 0.04 rad. The paper's 8.1 "
+                f"implies its measured ratio was 1.3 % above the commanded one."
+            ),
+        })
+    th = thermal_check(bench, actuator, thermal)
+    per = th["per_trial"]
+    mx = per["max_change_k"].max()
+    rows.append({
+        "claim": "largest winding temperature change over all trials [K]", "paper": "< 2", "ours": round(float(mx), 3),
+        "reproduced": _yes(mx < 2),
+        "explanation": f"eq. 6 on the measured current of every {src} trial (each {per.duration_s.max():.1f} s or "
+                       f"shorter); the simulation's own winding temperature rose at most "
+                       f"{per.get('true_max_change_k', pd.Series([np.nan])).max():.3f} K.",
+    })
+    hot = per["rms_current_a"].max()
+    f_hot, n_hot, _ = th["hottest"]
+    rows.append({
+        "claim": "RMS current of the highest-current trajectory [A]", "paper": 1.25, "ours": round(float(hot), 2),
+        "reproduced": _yes(abs(hot - 1.25) / 1.25 < 0.1),
+        "explanation": (f"hottest {src} trial: {f_hot:g} Hz, {int(n_hot)} springs. Eq. 1 with Table I predicts "
+                        f"{_predicted_rms(actuator, f_hot, compliances[int(n_hot)]):.2f} A RMS for that trajectory, so "
+                        "the paper's 1.25 A needs an extra "
+                        f"{math.sqrt(max(1.25**2 - _predicted_rms(actuator, f_hot, compliances[int(n_hot)])**2, 0)):.2f} A "
+                        "RMS that its own Table I model does not contain (e.g. controller effort against "
+                        "tracking error, torque ripple)."),
+    })
+    hr = hour_at_current(actuator, thermal)
+    rows.append({
+        "claim": "winding temperature after 60 min at 8.5 A RMS [°C]", "paper": 106.0, "ours": round(hr["final_c"], 1),
+        "reproduced": _yes(abs(hr["final_c"] - 106) < 5),
+        "explanation": (f"eq. 6 with Table I and T_a = {thermal.ambient_temperature_c:g} °C. Without the copper "
+                        f"coefficient it gives {hr['final_without_copper_coefficient_c']:.1f} °C; 106 °C needs "
+                        f"{hr['current_for_target_a']:.2f} A, or an ambient of {hr['ambient_for_target_c']:.1f} °C, or "
+                        f"R_m = {1e3 * hr['resistance_for_target_ohm']:.0f} mΩ (a per-phase rather than terminal "
+                        "resistance would do it): the paper's inputs for this number are not all stated."),
+    })
+    fr = friction_check(bench, actuator)
+    fit, rms = fr["fit"], fr["rms"].set_index("frequency_hz")
+    noise = sensor_noise or {}
+    sig_t = 1e3 * noise.get("torque_sensor_noise_nm", 0.0)
+    sig_i = 1e3 * noise.get("current_noise_a", 0.0) * actuator.torque_constant_nm_per_a
+    for f in (4.0, 1.0):
+        for eq, col in (("12", "rms_eq12_mnm"), ("13", "rms_eq13_mnm")):
+            key = f"rms_eq{eq}_{int(f)}hz_mnm"
+            ours = float(rms.loc[f, col])
+            paper = PAPER[key][0]
+            floor = math.hypot(sig_t, sig_i) if eq == "12" else sig_t
+            model_part = math.sqrt(max(ours**2 - floor**2, 0.0))
+            extra = math.sqrt(max(paper**2 - ours**2, 0.0))
+            what = "current and torque sensors" if eq == "12" else "torque sensor"
+            rows.append({
+                "claim": f"RMS error of eq. {eq} at {f:g} Hz [mN·m]", "paper": paper, "ours": round(ours, 1),
+                "reproduced": _yes(abs(ours - paper) / paper < 0.25),
+                "explanation": (f"ours = {floor:.1f} mN·m of simulated {what} noise ⊕ {model_part:.1f} mN·m of model "
+                                f"error (eq. {eq} omits the transmission's inertia{' and viscous torque' if eq == '12' else ''} "
+                                f"behind the sensor). The paper's value needs a further {extra:.1f} mN·m (RMS, "
+                                "independent) that the simulator does not have: its bench's sensors or transmission "
+                                "were noisier than ours." if extra > 0 else
+                                f"ours = {floor:.1f} mN·m noise ⊕ {model_part:.1f} mN·m model error"),
+            })
+    rows.append({
+        "claim": "identified Coulomb friction µt [N·m]", "paper": 0.036, "ours": round(fit.coulomb_nm, 4),
+        "reproduced": _yes(abs(fit.coulomb_nm - 0.036) < 0.002),
+        "explanation": f"least squares on eq. 13, ± {fit.coulomb_std_nm:.4f} (1σ); the simulated bench's kinetic "
+                       "friction is 0.036 N·m by construction, so this checks the identification, not the paper",
+    })
+    rows.append({
+        "claim": "identified viscous friction [mN·m·s/rad]", "paper": 3.61, "ours": round(1e3 * fit.viscous_nm_s_per_rad, 2),
+        "reproduced": _yes(abs(1e3 * fit.viscous_nm_s_per_rad - 3.61) < 0.4),
+        "explanation": "eq. 13 identifies the transmission's share (3.40 simulated); Table I lumps motor and "
+                       "transmission (3.61)",
+    })
+    table = figure7_table(bench, actuator, compliances)
+    shape = figure7_shape(table, opt)
+    for _, s in shape.iterrows():
+        ok = s.optimum_between_neighbours and s.measured_curve_convex
+        rows.append({
+            "claim": f"Fig. 7 at {s.frequency_hz:g} Hz: energy convex in compliance, minimum at the predicted compliance",
+            "paper": "yes", "ours": f"min at {s.best_stack_mrad_per_nm:.2f}, convex: {_yes(s.measured_curve_convex)}",
+            "reproduced": _yes(ok),
+            "explanation": (f"mean per-cycle energy over stacks; the optimum {s.optimum_mrad_per_nm:.2f} lies between "
+                            f"the neighbours of the best stack: {_yes(s.optimum_between_neighbours)}; eq. 9 vs "
+                            f"electrical energy differ by {s.mean_abs_error_pct:.0f} % on average, most near the "
+                            "optimum where the motor sticks (sign² ≈ 1 fails)"),
+        })
+    out = pd.DataFrame(rows)
+    out.insert(1, "source", src)
+    return out
+
+
+def _predicted_rms(actuator, f, alpha):
+    from .model import motor_current_a
+
+    tr = LoadTrajectory.sinusoid(f, cycles=1)
+    return float(np.sqrt(np.mean(motor_current_a(tr, actuator, alpha) ** 2)))

@@ -1,0 +1,303 @@
+"""Notebook parameters: validation inside the notebooks, and rerunning the whole book with papermill.
+
+Each notebook's first code cell (tagged ``parameters``) holds typed,
+commented defaults; its second cell calls :func:`validate_parameters`, which
+checks every value and resolves it (a preset name to an
+:class:`~seadesign.parameters.ActuatorParams`, ``""`` to the committed data
+folder, ...).
+
+Rerun every notebook with new parameters (never touching the sources)::
+
+    python -m seadesign.runner params.yml --out runs/my-run
+
+``params.yml`` holds parameters for every notebook that has them, and an
+optional ``notebooks:`` section for one notebook only::
+
+    actuator_preset: table_i
+    frequencies_hz: [1.0, 3.0]
+    notebooks:
+      04_optimization: {segments: 12}
+
+An unknown name is refused (papermill itself would only log it).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import numbers
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from types import SimpleNamespace
+
+from .parameters import ActuatorParams, ThermalParams
+
+__all__ = ["validate_parameters", "notebook_paths", "notebook_parameters", "rerun", "NOTEBOOK_DIR"]
+
+NOTEBOOK_DIR = Path(__file__).resolve().parents[1] / "notebooks"
+
+
+def _number(name, v, positive=False, nonneg=False, integer=False):
+    if isinstance(v, bool) or not isinstance(v, numbers.Real):
+        raise ValueError(f"parameter {name} must be a number, got {v!r}")
+    if integer and int(v) != v:
+        raise ValueError(f"parameter {name} must be a whole number, got {v!r}")
+    if not math.isfinite(v):
+        raise ValueError(f"parameter {name} must be finite, got {v!r}")
+    if positive and v <= 0:
+        raise ValueError(f"parameter {name} must be positive, got {v!r}")
+    if nonneg and v < 0:
+        raise ValueError(f"parameter {name} must be non-negative, got {v!r}")
+    return int(v) if integer else float(v)
+
+
+def _frequencies(name, v):
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        v = [v]
+    if not isinstance(v, (list, tuple)) or not v:
+        raise ValueError(f"parameter {name} must be a non-empty list of frequencies [Hz], got {v!r}")
+    return [_number(f"{name}[{i}]", x, positive=True) for i, x in enumerate(v)]
+
+
+def _data_dir(name, v):
+    from .data import bench_dir
+
+    if not isinstance(v, str):
+        raise ValueError(f"parameter {name} must be a path string, got {v!r}")
+    p = bench_dir() if v == "" else Path(v).expanduser().resolve()
+    if not p.is_dir():
+        raise ValueError(f"parameter {name}: folder {str(p)!r} does not exist")
+    return p
+
+
+def _output_dir(name, v):
+    if not isinstance(v, str):
+        raise ValueError(f"parameter {name} must be a path string, got {v!r}")
+    if v == "":
+        return None
+    p = Path(v).expanduser().resolve()
+    from .data import bench_dir
+
+    if p == bench_dir() or bench_dir() in p.parents:
+        raise ValueError(f"parameter {name}: notebooks never write into the data folder, got {v!r}")
+    p.mkdir(parents=True, exist_ok=True)
+    return p
+
+
+def _solver(name, v):
+    import cvxpy as cp
+
+    if not isinstance(v, str) or v.upper() not in cp.installed_solvers():
+        raise ValueError(f"parameter {name} must be one of the installed CVXPY solvers {cp.installed_solvers()}, got {v!r}")
+    return v.upper()
+
+
+def _preset(name, v):
+    try:
+        return ActuatorParams.preset(v)
+    except (ValueError, TypeError):
+        raise ValueError(f"parameter {name} must be an actuator preset name ('table_i'), got {v!r}") from None
+
+
+def _choice(options):
+    def check(name, v):
+        if v not in options:
+            raise ValueError(f"parameter {name} must be one of {options}, got {v!r}")
+        return v
+    return check
+
+
+def _csv_path(name, v):
+    if not isinstance(v, str):
+        raise ValueError(f"parameter {name} must be a path string, got {v!r}")
+    if v == "":
+        return None
+    p = Path(v).expanduser().resolve()
+    if not p.is_file():
+        raise ValueError(f"parameter {name}: file {str(p)!r} does not exist")
+    return p
+
+
+def _weights(name, v):
+    if not isinstance(v, (list, tuple)) or not v:
+        raise ValueError(f"parameter {name} must be a non-empty list of weights, got {v!r}")
+    return [_number(f"{name}[{i}]", x, nonneg=True) for i, x in enumerate(v)]
+
+
+#: Every parameter any notebook may take, with its check.
+CHECKS = {
+    "actuator_preset": _preset,
+    "frequencies_hz": _frequencies,
+    "frequency_hz": lambda n, v: _number(n, v, positive=True),
+    "data_dir": _data_dir,
+    "output_dir": _output_dir,
+    "solver": _solver,
+    "segments": lambda n, v: _number(n, v, positive=True, integer=True),
+    "stack_springs": lambda n, v: _number(n, v, positive=True, integer=True),
+    "max_elongation_deg": lambda n, v: _number(n, v, positive=True),
+    "compliance_min_mrad_per_nm": lambda n, v: _number(n, v, nonneg=True),
+    "compliance_max_mrad_per_nm": lambda n, v: _number(n, v, positive=True),
+    "n_compliances": lambda n, v: _number(n, v, positive=True, integer=True),
+    "ambient_temperature_c": lambda n, v: _number(n, v),
+    "hour_current_a": lambda n, v: _number(n, v, nonneg=True),
+    "hour_duration_s": lambda n, v: _number(n, v, positive=True),
+    "velocity_deadband_rad_per_s": lambda n, v: _number(n, v, nonneg=True),
+    "joint": _choice(("knee", "ankle")),
+    "body_mass_kg": lambda n, v: _number(n, v, positive=True),
+    "gait_csv": _csv_path,
+    "task_weights": _weights,
+    "spring_tolerance": lambda n, v: _number(n, v, nonneg=True),
+    "torque_scale_tolerance": lambda n, v: _number(n, v, nonneg=True),
+    "motor_tolerance": lambda n, v: _number(n, v, nonneg=True),
+    "monte_carlo_draws": lambda n, v: _number(n, v, positive=True, integer=True),
+    "gear_ratio_min": lambda n, v: _number(n, v, positive=True),
+    "gear_ratio_max": lambda n, v: _number(n, v, positive=True),
+    "gear_ratio_points": lambda n, v: _number(n, v, positive=True, integer=True),
+    "seed": lambda n, v: _number(n, v, nonneg=True, integer=True),
+}
+
+
+def validate_parameters(**values) -> SimpleNamespace:
+    """Check a notebook's parameters and resolve them.
+
+    Returns a namespace with the resolved values: ``actuator`` (from
+    ``actuator_preset``), ``thermal`` (Table I, at ``ambient_temperature_c``
+    if given), ``data_dir`` and ``output_dir`` as paths (``output_dir`` None
+    when ""), and every other value checked.
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter and the bad value, or an unknown parameter.
+    """
+    unknown = sorted(set(values) - set(CHECKS))
+    if unknown:
+        raise ValueError(f"unknown parameter(s) {unknown}; known: {sorted(CHECKS)}")
+    out = {name: CHECKS[name](name, v) for name, v in values.items()}
+    if "actuator_preset" in out:
+        out["actuator"] = out["actuator_preset"]
+        out["actuator_preset"] = values["actuator_preset"]
+    th = ThermalParams.table_i()
+    if "ambient_temperature_c" in out:
+        th = th.replace(ambient_temperature_c=out["ambient_temperature_c"])
+    out["thermal"] = th
+    if "compliance_max_mrad_per_nm" in out and out["compliance_max_mrad_per_nm"] <= out.get("compliance_min_mrad_per_nm", 0):
+        raise ValueError("parameter compliance_max_mrad_per_nm must exceed compliance_min_mrad_per_nm")
+    if "gear_ratio_max" in out and out["gear_ratio_max"] <= out.get("gear_ratio_min", 0):
+        raise ValueError("parameter gear_ratio_max must exceed gear_ratio_min")
+    return SimpleNamespace(**out)
+
+
+def notebook_paths(folder: Path | None = None) -> list[Path]:
+    """The book's notebooks in reading order."""
+    folder = Path(folder) if folder else NOTEBOOK_DIR
+    return sorted(p for p in folder.glob("[0-9][0-9]_*.ipynb"))
+
+
+def notebook_parameters(path) -> dict:
+    """Parameter names of a notebook with their default, type and help (``papermill.inspect_notebook``)."""
+    import papermill as pm
+
+    return pm.inspect_notebook(str(path))
+
+
+def rerun(params: dict, out_dir, notebooks=None, force: bool = False, kernel_name: str | None = None) -> list[Path]:
+    """Execute the notebooks with ``params`` into ``out_dir`` (papermill), refusing unknown names.
+
+    Parameters
+    ----------
+    params : dict
+        Global parameters (given to every notebook that declares them) and an
+        optional ``"notebooks": {stem: {...}}`` section.
+    out_dir : path
+        Receives the executed notebooks and (through each notebook's
+        ``output_dir`` parameter, unless set) their figures under ``figures/``.
+    notebooks : list of str, optional
+        Stems to run (default: all).
+    force : bool
+        Allow a non-empty ``out_dir``.
+    """
+    import papermill as pm
+
+    params = dict(params or {})
+    per_nb = params.pop("notebooks", {}) or {}
+    paths = notebook_paths()
+    stems = [p.stem for p in paths]
+    if notebooks:
+        missing = sorted(set(notebooks) - set(stems))
+        if missing:
+            raise ValueError(f"unknown notebook(s) {missing}; known: {stems}")
+        paths = [p for p in paths if p.stem in notebooks]
+    bad_nb = sorted(set(per_nb) - set(stems))
+    if bad_nb:
+        raise ValueError(f"notebooks section names unknown notebook(s) {bad_nb}; known: {stems}")
+    declared = {p.stem: notebook_parameters(p) for p in paths}
+    all_names = set().union(*[set(d) for d in declared.values()]) if declared else set()
+    unknown = sorted(set(params) - all_names)
+    if unknown:
+        raise ValueError(f"unknown parameter(s) {unknown}: no notebook declares them; declared: {sorted(all_names)}")
+    for stem, extra in per_nb.items():
+        if stem in declared:
+            bad = sorted(set(extra) - set(declared[stem]))
+            if bad:
+                raise ValueError(f"notebook {stem} has no parameter(s) {bad}; it declares {sorted(declared[stem])}")
+    out = Path(out_dir).resolve()
+    if out == NOTEBOOK_DIR or NOTEBOOK_DIR in out.parents and out.parent == NOTEBOOK_DIR:
+        raise ValueError("out_dir must not be the notebooks folder (sources are never overwritten)")
+    if out.exists() and any(out.iterdir()) and not force:
+        raise FileExistsError(f"{out} is not empty; pass --force to write into it")
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for p in paths:
+        mine = {k: v for k, v in params.items() if k in declared[p.stem]}
+        mine.update(per_nb.get(p.stem, {}))
+        if "output_dir" in declared[p.stem] and "output_dir" not in mine:
+            mine["output_dir"] = str(out / "figures" / p.stem)
+        for k, v in list(mine.items()):
+            if k in ("data_dir", "gait_csv", "output_dir") and isinstance(v, str) and v:
+                mine[k] = str(Path(v).expanduser().resolve())
+        target = out / p.name
+        pm.execute_notebook(str(p), str(target), parameters=mine, cwd=str(p.parent), kernel_name=kernel_name,
+                            progress_bar=False)
+        written.append(target)
+    return written
+
+
+def _load_params(path: str) -> dict:
+    p = Path(path)
+    if not p.is_file():
+        raise FileNotFoundError(f"parameter file {path!r} does not exist")
+    text = p.read_text()
+    if p.suffix.lower() == ".json":
+        data = json.loads(text)
+    else:
+        import yaml
+
+        data = yaml.safe_load(text) or {}
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: the parameter file must hold a mapping of names to values")
+    return data
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m seadesign.runner",
+                                     description="Rerun the book's notebooks with new parameters (papermill).")
+    parser.add_argument("params", help="YAML or JSON parameter file")
+    parser.add_argument("--out", required=True, help="output folder for executed notebooks and figures")
+    parser.add_argument("--only", action="append", help="run only this notebook stem (repeatable)")
+    parser.add_argument("--force", action="store_true", help="write into a non-empty output folder")
+    args = parser.parse_args(argv)
+    try:
+        written = rerun(_load_params(args.params), args.out, notebooks=args.only, force=args.force)
+    except (ValueError, FileExistsError, FileNotFoundError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    for w in written:
+        print(f"wrote {w}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

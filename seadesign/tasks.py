@@ -1,0 +1,317 @@
+"""Design for real tasks (beyond the paper): gait loads, several tasks, uncertainty, gear-ratio co-design.
+
+* :func:`illustrative_knee_gait` — a periodic knee-like walking load from a short
+  Fourier series (illustrative, **not measured**), the default load of Chapter 6;
+* :func:`cross_task_costs` — what each single-task optimum costs on the other tasks;
+* :func:`uncertainty_scenarios` and :func:`robust_design` — the vertices of an
+  uncertainty box (load torque scale, speed, motor constants) as tasks, so that
+  :func:`~seadesign.design.design_spring` enforces every constraint in every
+  scenario and minimises the expected or worst-case energy (a convex program:
+  the scenario energies are convex, and so are their mean and maximum);
+* :func:`monte_carlo` — thousands of vectorised draws of the uncertainty,
+  violation rates and energy distribution of a design;
+* :func:`gear_ratio_sweep` — the optimal spring at each gear ratio (and motor)
+  with the fast exact solver.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from ._checks import as_int, as_nonnegative, as_positive
+from .design import InfeasibleDesignError, Task, design_spring
+from .parameters import ActuatorParams
+from .springs import LinearSpring, PiecewiseLinearSpring, as_spring
+from .trajectories import LoadTrajectory
+
+__all__ = [
+    "KNEE_GAIT_COEFFICIENTS",
+    "illustrative_knee_gait",
+    "cross_task_costs",
+    "uncertainty_scenarios",
+    "robust_design",
+    "MonteCarloResult",
+    "monte_carlo",
+    "gear_ratio_sweep",
+]
+
+#: Fourier coefficients of the illustrative knee gait: (harmonic, cos, sin) for the angle [rad]
+#: and for the mass-normalised torque [N·m/kg]. Chosen by hand so that the cycle looks like a
+#: knee in walking (flexion between about 0.1 and 0.8 rad, peak velocity ~3.4 rad/s, a
+#: torque of -13 to +22 N·m for 75 kg that is partly in phase with the angle, so that a spring
+#: helps); illustrative only, not fitted to any data set.
+KNEE_GAIT_COEFFICIENTS = {
+    "angle_mean_rad": 0.36,
+    "angle": [(1, -0.20, -0.26), (2, -0.08, 0.06), (3, 0.02, 0.03)],
+    "torque_mean_nm_per_kg": 0.02,
+    "torque": [(1, -0.10, -0.16), (2, -0.06, 0.05), (3, -0.03, 0.04)],
+}
+
+
+def illustrative_knee_gait(body_mass_kg: float = 75.0, period_s: float = 1.1, n_samples: int = 300) -> LoadTrajectory:
+    """A periodic knee-like walking load from :data:`KNEE_GAIT_COEFFICIENTS` (illustrative, not measured).
+
+    Parameters
+    ----------
+    body_mass_kg : float, default 75
+        Multiplies the mass-normalised torque [kg].
+    period_s : float, default 1.1
+        Gait cycle duration [s].
+    n_samples : int, default 300
+        Samples per cycle.
+
+    Notes
+    -----
+    :math:`q(t) = a_0 + \\sum_k a_k\\cos(k\\omega t) + b_k\\sin(k\\omega t)`, likewise the torque;
+    derivatives are analytic. Positive angle is knee flexion; torques are load torques.
+    """
+    m = as_positive("body_mass_kg", body_mass_kg)
+    T = as_positive("period_s", period_s)
+    n = as_int("n_samples", n_samples, minimum=16)
+    t = np.arange(n) * T / n
+    w = 2 * np.pi / T
+
+    def series(mean, coeffs, scale=1.0):
+        x = np.full(n, mean, dtype=float)
+        dx = np.zeros(n)
+        ddx = np.zeros(n)
+        for k, a, b in coeffs:
+            c, s = np.cos(k * w * t), np.sin(k * w * t)
+            x += a * c + b * s
+            dx += k * w * (-a * s + b * c)
+            ddx += -((k * w) ** 2) * (a * c + b * s)
+        return scale * x, scale * dx, scale * ddx
+
+    q, dq, ddq = series(KNEE_GAIT_COEFFICIENTS["angle_mean_rad"], KNEE_GAIT_COEFFICIENTS["angle"])
+    tau, dtau, ddtau = series(KNEE_GAIT_COEFFICIENTS["torque_mean_nm_per_kg"], KNEE_GAIT_COEFFICIENTS["torque"], m)
+    return LoadTrajectory(t, q, dq, ddq, tau, dtau, ddtau, periodic=True,
+                          label=f"illustrative knee gait ({m:g} kg, {T:g} s)")
+
+
+def cross_task_costs(tasks: dict, actuator: ActuatorParams, weights: dict | None = None, **design_kw) -> pd.DataFrame:
+    """Energy of every single-task optimum (and of the weighted multi-task optimum) on every task.
+
+    Parameters
+    ----------
+    tasks : dict
+        ``{name: LoadTrajectory}``.
+    weights : dict, optional
+        ``{name: weight}`` for the multi-task design (equal by default).
+    **design_kw
+        Passed to :func:`~seadesign.design.design_spring` (constraints, segments...).
+
+    Returns
+    -------
+    DataFrame
+        One row per design (``"<name> only"`` and ``"weighted"``): its compliance
+        (linear designs), the energy per cycle on each task [J] and the weighted energy.
+    """
+    names = list(tasks)
+    w = {k: 1.0 for k in names} if weights is None else dict(weights)
+    if set(w) != set(names):
+        raise ValueError(f"weights must name the same tasks as tasks: {sorted(names)}, got {sorted(w)}")
+    designs = {f"{k} only": design_spring(tasks[k], actuator, **design_kw) for k in names}
+    designs["weighted"] = design_spring([Task(tasks[k], w[k], name=k) for k in names], actuator, **design_kw)
+    from .energy import energy_convex
+
+    rows = []
+    total_w = sum(w.values())
+    for label, d in designs.items():
+        row = {"design": label}
+        if isinstance(d.spring, LinearSpring):
+            row["compliance_mrad_per_nm"] = 1e3 * d.spring.compliance_rad_per_nm
+        weighted = 0.0
+        for k in names:
+            cycles = 1.0
+            e = energy_convex(tasks[k], actuator, d.spring) / cycles
+            row[f"{k} [J]"] = e
+            weighted += w[k] * e / total_w
+        row["weighted [J]"] = weighted
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def uncertainty_scenarios(traj: LoadTrajectory, actuator: ActuatorParams, torque_scale_tolerance: float = 0.0,
+                          speed_tolerance: float = 0.0, motor_tolerance: float = 0.0) -> list[Task]:
+    """The vertices of an uncertainty box as :class:`~seadesign.design.Task` objects.
+
+    Parameters
+    ----------
+    torque_scale_tolerance : float
+        Load torque scaled by ``1 ± x`` (e.g. body mass).
+    speed_tolerance : float
+        Task duration scaled by ``1 ± y`` (walking speed): velocities scale by
+        ``1/(1 ± y)``, accelerations by its square.
+    motor_tolerance : float
+        Torque constant and winding resistance each off by ``± z``.
+
+    Returns
+    -------
+    list of Task
+        Equal weights; the nominal scenario is not included unless every
+        tolerance is zero.
+    """
+    x = as_nonnegative("torque_scale_tolerance", torque_scale_tolerance)
+    y = as_nonnegative("speed_tolerance", speed_tolerance)
+    z = as_nonnegative("motor_tolerance", motor_tolerance)
+    for name, v in (("torque_scale_tolerance", x), ("speed_tolerance", y), ("motor_tolerance", z)):
+        if v >= 1:
+            raise ValueError(f"{name} must be below 1, got {v!r}")
+    torque = sorted({1 - x, 1 + x})
+    speed = sorted({1 - y, 1 + y})
+    kts = sorted({1 - z, 1 + z})
+    out = []
+    for b, s, kt, rm in itertools.product(torque, speed, kts, kts):
+        tr = traj.scaled(torque_scale=b, time_scale=s, label=f"torque×{b:g}, time×{s:g}")
+        act = actuator.replace(torque_constant_nm_per_a=actuator.torque_constant_nm_per_a * kt,
+                               resistance_ohm=actuator.resistance_ohm * rm)
+        out.append(Task(tr, 1.0, act, name=f"torque×{b:g} time×{s:g} kt×{kt:g} Rm×{rm:g}"))
+    return out
+
+
+def robust_design(traj: LoadTrajectory, actuator: ActuatorParams, objective: str = "expected",
+                  spring_tolerance: float = 0.0, torque_scale_tolerance: float = 0.0, speed_tolerance: float = 0.0,
+                  motor_tolerance: float = 0.0, **design_kw):
+    """Spring whose constraints hold in every scenario of the uncertainty box.
+
+    ``objective="expected"`` minimises the mean energy over the box's
+    vertices; ``"worst"`` minimises the largest. ``spring_tolerance`` is the
+    manufacturing tolerance of the compliance (±). Both are convex programs
+    (the exact 1-D solver for linear springs).
+    """
+    if objective not in ("expected", "worst"):
+        raise ValueError(f"objective must be 'expected' or 'worst', got {objective!r}")
+    scen = uncertainty_scenarios(traj, actuator, torque_scale_tolerance, speed_tolerance, motor_tolerance)
+    return design_spring(scen, actuator, compliance_tolerance=spring_tolerance,
+                         aggregate="sum" if objective == "expected" else "max", **design_kw)
+
+
+@dataclass(frozen=True, eq=False)
+class MonteCarloResult:
+    """Per-draw results of :func:`monte_carlo` (arrays of length ``draws``) and violation rates."""
+
+    energy_j: np.ndarray
+    peak_velocity_rad_per_s: np.ndarray
+    peak_elongation_rad: np.ndarray
+    peak_voltage_v: np.ndarray
+    violations: dict
+    elapsed_s: float
+
+    @property
+    def violation_rate(self) -> float:
+        """Fraction of draws that violate at least one limit."""
+        any_v = np.zeros(self.energy_j.size, dtype=bool)
+        for v in self.violations.values():
+            any_v |= v
+        return float(any_v.mean())
+
+
+def monte_carlo(spring, traj: LoadTrajectory, actuator: ActuatorParams, draws: int = 10000, seed: int = 0,
+                spring_tolerance: float = 0.0, torque_scale_tolerance: float = 0.0, speed_tolerance: float = 0.0,
+                motor_tolerance: float = 0.0, max_velocity_rad_per_s: float | None = None,
+                max_elongation_rad: float | None = None, max_voltage_v: float | None = None,
+                chunk: int = 2000) -> MonteCarloResult:
+    """Sample the uncertainty uniformly within its tolerances and evaluate a spring, vectorised.
+
+    Each draw scales the spring's compliance by ``1 + ε_s``, the load torque by
+    ``1 + ε_τ``, the task duration by ``1 + ε_t``, and :math:`k_t`, :math:`R_m`
+    by independent ``1 + ε``; every ε is uniform in ± its tolerance. Energy is
+    the exact eq. 8 (with Coulomb friction), per trajectory; limits are
+    checked on peak motor velocity, elongation and eq. 5 voltage.
+    """
+    sp = as_spring(spring)
+    n_draws = as_int("draws", draws, minimum=1)
+    rng = np.random.default_rng(seed)
+    tol = {k: as_nonnegative(k, v) for k, v in dict(spring_tolerance=spring_tolerance,
+                                                      torque_scale_tolerance=torque_scale_tolerance,
+                                                      speed_tolerance=speed_tolerance,
+                                                      motor_tolerance=motor_tolerance).items()}
+    u = lambda t: rng.uniform(-t, t, n_draws)  # noqa: E731
+    e_s, e_tau, e_t = u(tol["spring_tolerance"]), u(tol["torque_scale_tolerance"]), u(tol["speed_tolerance"])
+    e_kt, e_rm = u(tol["motor_tolerance"]), u(tol["motor_tolerance"])
+    t0 = time.perf_counter()
+    out = {k: np.empty(n_draws) for k in ("e", "v", "d", "u")}
+    r, im, bm, mu = actuator.gear_ratio, actuator.inertia_kg_m2, actuator.viscous_nm_s_per_rad, actuator.coulomb_nm
+    for start in range(0, n_draws, chunk):
+        sl = slice(start, min(start + chunk, n_draws))
+        b = (1 + e_tau[sl])[None, :]
+        s = (1 + e_t[sl])[None, :]
+        ks = (1 + e_s[sl])[None, :]
+        tau = traj.torque_nm[:, None] * b
+        alpha = sp.compliance_at(tau.ravel()).reshape(tau.shape) * ks
+        dq = r * (traj.velocity_rad_per_s[:, None] / s - traj.torque_rate_nm_per_s[:, None] * b / s * alpha)
+        ddq = r * (traj.acceleration_rad_per_s2[:, None] / s**2 - traj.torque_accel_nm_per_s2[:, None] * b / s**2 * alpha)
+        torque = im * ddq + bm * dq + mu * np.sign(dq) - tau / r
+        kt = actuator.torque_constant_nm_per_a * (1 + e_kt[sl])[None, :]
+        rm = actuator.resistance_ohm * (1 + e_rm[sl])[None, :]
+        volt = rm * torque / kt + kt * dq
+        power = torque * volt / kt
+        out["e"][sl] = traj.dt_s * s[0] * power.sum(axis=0)
+        out["v"][sl] = np.max(np.abs(dq), axis=0)
+        elong = sp.elongation_rad(tau.ravel()).reshape(tau.shape) * ks
+        out["d"][sl] = np.max(np.abs(elong), axis=0)
+        out["u"][sl] = np.max(np.abs(volt), axis=0)
+    viol = {}
+    if max_velocity_rad_per_s is not None:
+        viol["velocity"] = out["v"] > as_positive("max_velocity_rad_per_s", max_velocity_rad_per_s)
+    if max_elongation_rad is not None:
+        viol["elongation"] = out["d"] > as_positive("max_elongation_rad", max_elongation_rad)
+    if max_voltage_v is not None:
+        viol["voltage"] = out["u"] > as_positive("max_voltage_v", max_voltage_v)
+    return MonteCarloResult(out["e"], out["v"], out["d"], out["u"], viol, time.perf_counter() - t0)
+
+
+def gear_ratio_sweep(traj, actuator: ActuatorParams, gear_ratios, motors: dict | None = None, **design_kw) -> pd.DataFrame:
+    """Optimal linear spring at each gear ratio (and motor), with the exact solver.
+
+    Parameters
+    ----------
+    traj : LoadTrajectory or sequence
+        The task(s), as for :func:`~seadesign.design.design_spring`.
+    gear_ratios : array_like
+        Ratios to try [-].
+    motors : dict, optional
+        ``{name: ActuatorParams}``; the gear ratio of each is replaced. Default: ``{"actuator": actuator}``.
+    **design_kw
+        Constraints and objective for :func:`~seadesign.design.design_spring`.
+
+    Returns
+    -------
+    DataFrame
+        motor, gear_ratio, feasible, compliance, energy (eq. 9 and eq. 8),
+        peak velocity, peak power, the infeasibility reason.
+
+    Notes
+    -----
+    The gear ratio enters eq. 9 non-convexly, so the sweep guarantees the
+    global optimum of the spring *at each ratio* and the best ratio only to
+    the sweep's resolution.
+    """
+    ratios = np.asarray(gear_ratios, dtype=float)
+    if ratios.ndim != 1 or ratios.size == 0 or not np.all(np.isfinite(ratios)) or np.any(ratios <= 0):
+        raise ValueError(f"gear_ratios must be a non-empty 1-D array of positive ratios, got {gear_ratios!r}")
+    motors = motors or {"actuator": actuator}
+    rows = []
+    for name, act in motors.items():
+        if not isinstance(act, ActuatorParams):
+            raise TypeError(f"motors[{name!r}] must be an ActuatorParams, got {type(act).__name__}")
+        for g in ratios:
+            a = act.replace(gear_ratio=float(g))
+            row = {"motor": name, "gear_ratio": float(g)}
+            try:
+                d = design_spring(traj, a, **design_kw)
+            except InfeasibleDesignError as exc:
+                row.update(feasible=False, reason=", ".join(exc.conflicts))
+            else:
+                row.update(feasible=True, reason="", compliance_mrad_per_nm=1e3 * d.spring.compliance_rad_per_nm
+                           if isinstance(d.spring, LinearSpring) else np.nan,
+                           energy_convex_j=d.energy_convex_j, energy_exact_j=d.energy_exact_j,
+                           peak_velocity_rad_per_s=d.peak_velocity_rad_per_s, peak_power_w=d.peak_power_w)
+            rows.append(row)
+    return pd.DataFrame(rows)

@@ -1,0 +1,125 @@
+"""Beyond the paper: gait loads, multi-task, robustness, Monte Carlo, gear-ratio co-design, peak power."""
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+import seadesign as sd
+from seadesign import data, tasks
+from seadesign.design import InfeasibleDesignError, design_spring
+from seadesign.model import electrical_power_w
+
+LIMITS = dict(max_velocity_rad_per_s=True, max_elongation_rad=math.radians(15))
+
+
+@pytest.fixture
+def knee():
+    return tasks.illustrative_knee_gait()
+
+
+def test_illustrative_knee_gait_is_periodic_and_consistent(knee):
+    sp = sd.LoadTrajectory.from_samples(knee.time_s, knee.position_rad, knee.torque_nm)
+    np.testing.assert_allclose(sp.velocity_rad_per_s, knee.velocity_rad_per_s, atol=1e-9)
+    np.testing.assert_allclose(sp.torque_accel_nm_per_s2, knee.torque_accel_nm_per_s2, atol=1e-6)
+    assert 0.05 < knee.position_rad.min() < knee.position_rad.max() < 1.2
+
+
+def test_knee_design_beats_rigid_and_is_feasible(knee, actuator):
+    d = design_spring(knee, actuator, **LIMITS)
+    rigid = design_spring(knee, actuator, max_compliance_rad_per_nm=1e-12)
+    assert d.energy_convex_j < rigid.energy_convex_j
+    assert d.peak_velocity_rad_per_s <= actuator.max_velocity_rad_per_s * (1 + 1e-9)
+    assert d.peak_elongation_rad <= math.radians(15) * (1 + 1e-9)
+    nl = design_spring(knee, actuator, segments=12, **LIMITS)
+    assert nl.energy_convex_j <= d.energy_convex_j * (1 + 1e-6)
+
+
+@pytest.mark.parametrize("name", ["walk_Winter.csv", "run_Novacheck.csv", "stairAscent_Riener.csv",
+                                  "stairDescent_Riener.csv"])
+@pytest.mark.parametrize("joint", ["knee", "ankle"])
+def test_design_on_real_gait_files(gait_dir, actuator, name, joint):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", sd.OpenCycleWarning)
+        tr = data.gait_trajectory(gait_dir / name, joint, body_mass_kg=75)
+    act = actuator.replace(gear_ratio=20.0)
+    try:
+        d = design_spring(tr, act, **LIMITS)
+    except InfeasibleDesignError as exc:
+        # then the rigid actuator must violate the velocity limit too (the error is honest)
+        assert exc.conflicts
+        rigid_peak = act.gear_ratio * np.max(np.abs(tr.velocity_rad_per_s))
+        assert "max_velocity_rad_per_s (peak)" in exc.conflicts[0] or rigid_peak > act.max_velocity_rad_per_s
+        return
+    assert np.isfinite(d.energy_convex_j) and np.isfinite(d.energy_exact_j)
+    assert 0 <= d.compliance_rad_per_nm < 0.1
+    assert d.peak_velocity_rad_per_s <= act.max_velocity_rad_per_s * (1 + 1e-9)
+    # the convex energy is within a few percent of the exact one on real gait (motor rarely at rest)
+    assert d.energy_convex_j == pytest.approx(d.energy_exact_j, rel=0.1, abs=0.5)
+
+
+def test_multi_task_tradeoff(gait_dir, actuator):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", sd.OpenCycleWarning)
+        loads = {k: data.gait_trajectory(gait_dir / f, "knee", 75) for k, f in
+                 (("walk", "walk_Winter.csv"), ("stairs", "stairAscent_Riener.csv"))}
+    act = actuator.replace(gear_ratio=20.0)
+    table = tasks.cross_task_costs(loads, act, weights={"walk": 0.8, "stairs": 0.2})
+    w = table.set_index("design")["weighted [J]"]
+    assert w["weighted"] <= w.drop("weighted").min() + 1e-9
+    assert table.set_index("design").loc["walk only", "walk [J]"] <= table.set_index("design").loc["weighted", "walk [J]"] + 1e-9
+
+
+def test_robust_design_holds_in_every_scenario(knee, actuator):
+    bound = math.radians(10)
+    nominal = design_spring(knee, actuator, max_elongation_rad=bound)
+    robust = tasks.robust_design(knee, actuator, "worst", spring_tolerance=0.1, torque_scale_tolerance=0.1,
+                                 max_elongation_rad=bound)
+    assert robust.compliance_rad_per_nm < nominal.compliance_rad_per_nm
+    for sc in tasks.uncertainty_scenarios(knee, actuator, torque_scale_tolerance=0.1):
+        for s in (0.9, 1.1):
+            d = np.max(np.abs(sc.trajectory.torque_nm)) * robust.compliance_rad_per_nm * s
+            assert d <= bound * (1 + 1e-9)
+    cv = tasks.robust_design(knee, actuator, "worst", spring_tolerance=0.1, torque_scale_tolerance=0.1,
+                             max_elongation_rad=bound, method="cvxpy")
+    assert cv.objective_value == pytest.approx(robust.objective_value, rel=1e-5)
+    ex = tasks.robust_design(knee, actuator, "expected", torque_scale_tolerance=0.1, motor_tolerance=0.05)
+    exc = tasks.robust_design(knee, actuator, "expected", torque_scale_tolerance=0.1, motor_tolerance=0.05, method="cvxpy")
+    assert exc.objective_value == pytest.approx(ex.objective_value, rel=1e-6)
+
+
+def test_monte_carlo_agrees_with_deterministic_and_counts_violations(knee, actuator):
+    d = design_spring(knee, actuator, **LIMITS)
+    mc0 = tasks.monte_carlo(d.spring, knee, actuator, draws=50)
+    np.testing.assert_allclose(mc0.energy_j, sd.energy_exact(knee, actuator, d.spring), rtol=1e-9)
+    mc = tasks.monte_carlo(d.spring, knee, actuator, draws=4000, spring_tolerance=0.1, torque_scale_tolerance=0.1,
+                           max_elongation_rad=math.radians(15))
+    assert 0.2 < mc.violations["elongation"].mean() < 0.95  # nominal design sits on the elongation limit
+    robust = tasks.robust_design(knee, actuator, "worst", spring_tolerance=0.1, torque_scale_tolerance=0.1, **LIMITS)
+    mcr = tasks.monte_carlo(robust.spring, knee, actuator, draws=4000, spring_tolerance=0.1, torque_scale_tolerance=0.1,
+                            max_elongation_rad=math.radians(15))
+    assert mcr.violations["elongation"].mean() == 0.0
+
+
+def test_gear_ratio_sweep(knee, actuator):
+    sweep = tasks.gear_ratio_sweep(knee, actuator, np.linspace(10, 120, 23), **LIMITS)
+    assert len(sweep) == 23 and sweep.feasible.any()
+    best = sweep.loc[sweep[sweep.feasible].energy_convex_j.idxmin()]
+    one = design_spring(knee, actuator.replace(gear_ratio=best.gear_ratio), **LIMITS)
+    assert one.energy_convex_j == pytest.approx(best.energy_convex_j)
+    with pytest.raises(ValueError, match="gear_ratios"):
+        tasks.gear_ratio_sweep(knee, actuator, [0, 10])
+
+
+def test_peak_power_bound_is_conservative(knee, actuator):
+    name = "max_power_w (convex bound)"
+    free = design_spring(knee, actuator, max_power_w=1e9, max_velocity_rad_per_s=True)
+    bound_value = free.constraints[name][0]
+    assert bound_value >= np.max(electrical_power_w(knee, actuator, free.spring, friction=False))  # it is an upper bound
+    pmax = 0.97 * bound_value
+    d = design_spring(knee, actuator, max_power_w=pmax, max_velocity_rad_per_s=True)
+    assert name in d.active_constraints
+    assert np.max(electrical_power_w(knee, actuator, d.spring, friction=False)) <= pmax * (1 + 1e-9)
+    dc = design_spring(knee, actuator, max_power_w=pmax, method="cvxpy", max_velocity_rad_per_s=True)
+    assert dc.compliance_rad_per_nm == pytest.approx(d.compliance_rad_per_nm, rel=1e-4)
