@@ -332,3 +332,43 @@ def _predicted_rms(actuator, f, alpha):
 
     tr = LoadTrajectory.sinusoid(f, cycles=1)
     return float(np.sqrt(np.mean(motor_current_a(tr, actuator, alpha) ** 2)))
+
+
+def beyond_summary(actuator: ActuatorParams, gear_ratio: float = 30.0, draws: int = 10000, seed: int = 1) -> pd.DataFrame:
+    """What the paper did not do (Chapter 6), on the illustrative knee gait, as rows for the scorecard."""
+    from . import tasks
+
+    act = actuator.replace(gear_ratio=gear_ratio)
+    load = tasks.illustrative_knee_gait()
+    limits = dict(max_velocity_rad_per_s=True, max_elongation_rad=math.radians(15), max_voltage_v=True)
+    rigid = design_spring(load, act, max_compliance_rad_per_nm=1e-12)
+    lin = design_spring(load, act, **limits)
+    nl = design_spring(load, act, segments=12, **limits)
+    stairs = load.scaled(torque_scale=1.4, time_scale=1.5)
+    multi = tasks.cross_task_costs({"walk": load, "stairs-like": stairs}, act, {"walk": 0.7, "stairs-like": 0.3},
+                                   **limits).set_index("design")
+    unc = dict(spring_tolerance=0.1, torque_scale_tolerance=0.1, motor_tolerance=0.05)
+    robust = tasks.robust_design(load, act, "worst", **unc, **limits)
+    mc_kw = dict(draws=draws, seed=seed, max_velocity_rad_per_s=act.max_velocity_rad_per_s,
+                 max_elongation_rad=math.radians(15), max_voltage_v=act.voltage_v, **unc)
+    v_nom = tasks.monte_carlo(lin.spring, load, act, **mc_kw).violation_rate
+    v_rob = tasks.monte_carlo(robust.spring, load, act, **mc_kw).violation_rate
+    sweep = tasks.gear_ratio_sweep(load, actuator, np.linspace(10, 120, 200), **limits)
+    ok = sweep[sweep.feasible]
+    best = ok.loc[ok.energy_convex_j.idxmin()]
+    rows = [
+        ("optimal linear knee spring (illustrative gait, r = %g)" % gear_ratio,
+         f"{1e3 * lin.compliance_rad_per_nm:.2f} mrad/(N·m); {lin.energy_convex_j:.2f} J/cycle vs "
+         f"{rigid.energy_convex_j:.2f} J rigid ({100 * (1 - lin.energy_convex_j / rigid.energy_convex_j):.0f} % less)"),
+        ("optimal nonlinear knee spring, 12 segments",
+         f"{nl.energy_convex_j:.2f} J/cycle ({100 * (1 - nl.energy_convex_j / lin.energy_convex_j):.1f} % below linear)"),
+        ("walk 70 % + stairs-like 30 %",
+         f"weighted optimum {multi.loc['weighted', 'compliance_mrad_per_nm']:.2f} mrad/(N·m); the walking-only optimum "
+         f"is feasible on every task: {_yes(bool(multi.loc['walk only', 'feasible on every task']))}"),
+        ("Monte Carlo violation rate (±10 % spring, ±10 % torque, ±5 % motor)",
+         f"nominal {100 * v_nom:.1f} %, robust {100 * v_rob:.1f} % ({draws} draws)"),
+        ("best gear ratio (sweep 10–120, 200 points)",
+         f"r = {best.gear_ratio:.1f} with {best.compliance_mrad_per_nm:.2f} mrad/(N·m), {best.energy_convex_j:.2f} J/cycle"),
+        ("peak electrical power of the linear optimum", f"{lin.peak_power_w:.1f} W (rigid: {rigid.peak_power_w:.1f} W)"),
+    ]
+    return pd.DataFrame(rows, columns=["beyond the paper", "result"])

@@ -131,6 +131,7 @@ CHECKS = {
     "actuator_preset": _preset,
     "frequencies_hz": _frequencies,
     "frequency_hz": lambda n, v: _number(n, v, positive=True),
+    "gear_ratio": lambda n, v: _number(n, v, positive=True),
     "data_dir": _data_dir,
     "output_dir": _output_dir,
     "solver": _solver,

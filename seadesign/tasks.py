@@ -110,7 +110,10 @@ def cross_task_costs(tasks: dict, actuator: ActuatorParams, weights: dict | None
     -------
     DataFrame
         One row per design (``"<name> only"`` and ``"weighted"``): its compliance
-        (linear designs), the energy per cycle on each task [J] and the weighted energy.
+        (linear designs), the energy per cycle on each task [J], the weighted
+        energy, and whether it satisfies the constraints of *every* task (a
+        single-task optimum may violate another task's limits, which is why the
+        weighted design can cost more than it).
     """
     names = list(tasks)
     w = {k: 1.0 for k in names} if weights is None else dict(weights)
@@ -133,8 +136,23 @@ def cross_task_costs(tasks: dict, actuator: ActuatorParams, weights: dict | None
             row[f"{k} [J]"] = e
             weighted += w[k] * e / total_w
         row["weighted [J]"] = weighted
+        row["feasible on every task"] = _feasible_everywhere(d.spring, [tasks[k] for k in names], actuator, design_kw)
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _feasible_everywhere(spring, trajs, actuator, design_kw) -> bool:
+    """Whether a linear spring meets the design's constraints on every trajectory (reusing design_spring's checks)."""
+    if not isinstance(spring, LinearSpring):
+        return bool(np.nan)
+    a = spring.compliance_rad_per_nm
+    kw = {k: v for k, v in design_kw.items() if k not in ("segments", "breakpoints_nm", "method")}
+    kw.update(min_compliance_rad_per_nm=a * (1 - 1e-9), max_compliance_rad_per_nm=max(a * (1 + 1e-9), 1e-15))
+    try:
+        design_spring(list(trajs), actuator, **kw)
+    except InfeasibleDesignError:
+        return False
+    return True
 
 
 def uncertainty_scenarios(traj: LoadTrajectory, actuator: ActuatorParams, torque_scale_tolerance: float = 0.0,

@@ -66,9 +66,21 @@ def test_multi_task_tradeoff(gait_dir, actuator):
                  (("walk", "walk_Winter.csv"), ("stairs", "stairAscent_Riener.csv"))}
     act = actuator.replace(gear_ratio=20.0)
     table = tasks.cross_task_costs(loads, act, weights={"walk": 0.8, "stairs": 0.2})
-    w = table.set_index("design")["weighted [J]"]
-    assert w["weighted"] <= w.drop("weighted").min() + 1e-9
-    assert table.set_index("design").loc["walk only", "walk [J]"] <= table.set_index("design").loc["weighted", "walk [J]"] + 1e-9
+    t = table.set_index("design")
+    assert t.loc["weighted", "feasible on every task"]
+    singles = t.drop("weighted")
+    assert singles["feasible on every task"].all()  # no constraints here
+    assert t.loc["weighted", "weighted [J]"] <= singles["weighted [J]"].min() + 1e-9
+
+
+def test_multi_task_constraints_of_every_task(knee, actuator):
+    loads = {"walk": knee, "stairs": knee.scaled(torque_scale=1.4, time_scale=1.5)}
+    table = tasks.cross_task_costs(loads, actuator, {"walk": 0.7, "stairs": 0.3}, **LIMITS).set_index("design")
+    # walking's optimum sits on the elongation limit, so the 1.4x stairs torque overstretches it
+    assert not table.loc["walk only", "feasible on every task"]
+    assert table.loc["weighted", "feasible on every task"]
+    assert table.loc["weighted", "compliance_mrad_per_nm"] <= table.loc["stairs only", "compliance_mrad_per_nm"] + 1e-9
+    assert table.loc["walk only", "walk [J]"] <= table.loc["weighted", "walk [J]"] + 1e-9
 
 
 def test_robust_design_holds_in_every_scenario(knee, actuator):
