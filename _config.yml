@@ -14,6 +14,7 @@ exclude_patterns:
   - "tests/**"
   - "data/**"
   - "README.md"
+  - "book/_ext/**"
 
 execute:
   execute_notebooks: force
@@ -40,6 +41,9 @@ sphinx:
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon
     - sphinx-mathjax-offline
+    - dedupe_scripts
+  local_extensions:
+    dedupe_scripts: book/_ext
   config:
     numfig: true
     napoleon_numpy_docstring: true
@@ -50,5 +54,7 @@ sphinx:
     suppress_warnings: ["mystnb.unknown_mime_type"]
     html_show_copyright: false
     nb_merge_streams: true
+    html_context:
+      default_mode: light
     nitpick_ignore_regex:
       - ["py:class", ".*"]

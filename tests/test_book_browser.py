@@ -1,0 +1,153 @@
+"""The rendered book in a real browser: every page loads without console errors, its figures
+and equations render, and its internal links resolve.
+
+Needs Debian's ``chromium`` (``/usr/bin/chromium``) and Playwright's Python client (no browser
+download). Builds the book first if ``_build/html`` is missing.
+"""
+
+import functools
+import http.server
+import os
+import shutil
+import subprocess
+import sys
+import threading
+from pathlib import Path
+from urllib.parse import urljoin, urlparse
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+HTML = ROOT / "_build" / "html"
+CHROMIUM = os.environ.get("SEADESIGN_CHROMIUM", "/usr/bin/chromium")
+
+pytestmark = pytest.mark.browser
+
+
+@pytest.fixture(scope="module")
+def site():
+    if not (HTML / "index.html").is_file() or os.environ.get("SEADESIGN_REBUILD_BOOK"):
+        jb = Path(sys.executable).with_name("jupyter-book")
+        subprocess.run([str(jb), "build", str(ROOT), "-W", "-n", "--keep-going"], check=True, cwd=ROOT)
+    handler = functools.partial(http.server.SimpleHTTPRequestHandler, directory=str(HTML))
+
+    class Quiet(handler.func):
+        def log_message(self, *args):
+            pass
+
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(Quiet, directory=str(HTML)))
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{server.server_address[1]}/"
+    server.shutdown()
+    server.server_close()
+    thread.join(timeout=5)
+
+
+@pytest.fixture(scope="module")
+def browser():
+    if not Path(CHROMIUM).exists():
+        pytest.fail(f"Chromium not found at {CHROMIUM}: install Debian's chromium package (apt-get install chromium)")
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, headless=True,
+                              args=["--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                                    "--disable-component-update", "--disable-sync", "--no-first-run",
+                                    "--disable-quic"])
+        yield b
+        b.close()
+
+
+def book_pages():
+    pages = sorted(p.relative_to(HTML).as_posix() for p in HTML.rglob("*.html")
+                   if not p.relative_to(HTML).as_posix().startswith(("_static", "_sources")))
+    return [p for p in pages if p not in ("genindex.html", "search.html")]
+
+
+EXPECTED_PAGES = ["book/intro.html", "book/api.html", "book/references.html", "book/rerun.html", "book/bench.html"] + [
+    f"notebooks/{p.stem}.html" for p in sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))]
+
+
+def test_every_page_renders(site, browser):
+    pages = book_pages()
+    missing = sorted(set(EXPECTED_PAGES) - set(pages))
+    assert not missing, f"pages missing from the build: {missing}"
+    problems = []
+    for rel in EXPECTED_PAGES:
+        problems += _check_page(browser, site, rel)
+    assert not problems, "\n".join(problems)
+
+
+def _check_page(browser, site, rel):
+    url = urljoin(site, rel)
+    page = browser.new_page()
+    errors, failed, external = [], [], []
+    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.on("requestfailed", lambda r: failed.append(r.url))
+    page.on("response", lambda r: failed.append(f"{r.status} {r.url}") if r.status >= 400 else None)
+
+    def route(r):
+        host = urlparse(r.request.url).hostname
+        if host not in ("127.0.0.1", None):
+            external.append(r.request.url)
+            return r.abort()
+        return r.continue_()
+
+    page.route("**/*", route)
+    page.goto(url, wait_until="load")
+    problems = []
+    if page.locator(".math, .MathJax, mjx-container").count():
+        page.wait_for_function("() => window.MathJax && window.MathJax.startup && window.MathJax.startup.promise",
+                               timeout=20000)
+        page.evaluate("() => window.MathJax.startup.promise")
+        unrendered = page.evaluate(
+            "() => Array.from(document.querySelectorAll('div.math, span.math'))"
+            ".filter(e => !e.querySelector('mjx-container')).length")
+        if unrendered:
+            problems.append(f"{rel}: {unrendered} equation(s) not rendered by MathJax")
+        if page.evaluate("() => document.querySelectorAll('mjx-merror').length"):
+            problems.append(f"{rel}: MathJax reported a TeX error")
+    broken_imgs = page.evaluate(
+        "() => Array.from(document.images).filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.src)")
+    problems += [f"{rel}: image does not load: {s}" for s in broken_imgs]
+    if rel.startswith("notebooks/") and rel != "notebooks/07_scorecard.html":
+        n_fig = page.locator("figure img").count()
+        if n_fig == 0:
+            problems.append(f"{rel}: no figure with an image")
+        captions = page.evaluate("() => Array.from(document.querySelectorAll('figcaption')).map(c => c.innerText)")
+        if not captions or not all(c.strip().startswith("Fig") for c in captions):
+            problems.append(f"{rel}: figures lack numbered captions: {captions}")
+    if page.locator(".output.error, .output.traceback, .ansi-red-fg").count():
+        problems.append(f"{rel}: a cell output shows an error")
+    links = page.evaluate("() => Array.from(document.querySelectorAll('a[href]')).map(a => a.href)")
+    for href in links:
+        u = urlparse(href)
+        if u.hostname != "127.0.0.1":
+            continue
+        target = HTML / u.path.lstrip("/")
+        if u.path.endswith("/"):
+            target = target / "index.html"
+        if not target.exists():
+            problems.append(f"{rel}: broken internal link {href}")
+        elif u.fragment and target.suffix == ".html":
+            text = target.read_text(errors="ignore")
+            if f'id="{u.fragment}"' not in text and f"id='{u.fragment}'" not in text:
+                problems.append(f"{rel}: link to a missing anchor {href}")
+    problems += [f"{rel}: console error: {e}" for e in errors]
+    problems += [f"{rel}: failed request: {f}" for f in failed if "127.0.0.1" in f]
+    problems += [f"{rel}: tried to load an external resource (offline machine): {e}" for e in external]
+    page.close()
+    return problems
+
+
+def test_scorecard_page_lists_claims(site, browser):
+    page = browser.new_page()
+    page.goto(urljoin(site, "notebooks/07_scorecard.html"), wait_until="load")
+    rows = page.locator("table.scorecard tbody tr").count()
+    text = page.inner_text("body")
+    page.close()
+    assert rows >= 15
+    assert "synthetic" in text.lower()
+    assert "8.1" in text and "106" in text
