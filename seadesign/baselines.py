@@ -52,7 +52,12 @@ class GridResult:
 
 
 def grid_search(traj: LoadTrajectory, actuator: ActuatorParams, compliances_rad_per_nm) -> GridResult:
-    """Brute-force minimum of the exact energy (eq. 8) over a grid of linear compliances."""
+    """Brute-force minimum of the exact energy (eq. 8) over a grid of linear compliances.
+
+    Parameters
+    ----------
+    compliances_rad_per_nm : array_like
+        The grid [rad/(N·m)]."""
     grid = as_array("compliances_rad_per_nm", compliances_rad_per_nm, min_length=2)
     t0 = time.perf_counter()
     e = energy_exact_curve(traj, actuator, grid)

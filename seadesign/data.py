@@ -67,7 +67,9 @@ def bench_dir() -> Path:
 
 
 def load_manifest(folder=None) -> dict:
-    """The data set's ``manifest.json`` (generator configuration, seed, SHA-256 of each file)."""
+    """The data set's ``manifest.json`` (generator configuration, seed, SHA-256 of each file).
+
+    ``folder`` defaults to :func:`bench_dir`."""
     folder = Path(folder) if folder is not None else bench_dir()
     path = folder / "manifest.json"
     if not path.is_file():
@@ -78,6 +80,11 @@ def load_manifest(folder=None) -> dict:
 
 def read_log(path) -> pd.DataFrame:
     """Read one bench log and check it against the schema.
+
+    Parameters
+    ----------
+    path : path
+        A ``.csv`` or ``.csv.gz`` log.
 
     Raises
     ------
@@ -128,6 +135,17 @@ def add_derived_columns(df: pd.DataFrame, stack_compliance_rad_per_nm: float, ac
       raw derivative of a 14-bit encoder at 300 Hz is dominated by quantisation);
     * ``supply_voltage_v`` from eq. 5, :math:`v_s = i_m R_m + k_t\\dot q_m`, as the paper did;
     * ``electrical_power_w`` :math:`i_m v_s`; ``cycle`` (0-based load cycle).
+
+    Parameters
+    ----------
+    df : DataFrame
+        One log (:func:`read_log`).
+    stack_compliance_rad_per_nm : float
+        Nominal compliance of the log's spring stack [rad/(N·m)].
+    actuator : ActuatorParams
+        For :math:`r`, :math:`R_m`, :math:`k_t`.
+    max_harmonic_per_cycle : int, default 15
+        Low-pass of the derivatives, in harmonics of the load frequency.
     """
     df = df.copy()
     r = actuator.gear_ratio
@@ -192,6 +210,13 @@ def trial_trajectory(log: pd.DataFrame, max_harmonic_per_cycle: int = 10, label:
 
     Whole cycles are differentiated spectrally, keeping harmonics up to
     ``max_harmonic_per_cycle`` times the load frequency.
+
+    Parameters
+    ----------
+    log : DataFrame
+        One trial with derived columns (:func:`add_derived_columns`).
+    label : str
+        Name shown in plots.
     """
     f = float(log["frequency_hz"].iloc[0])
     t = log["time_s"].to_numpy()
@@ -202,7 +227,14 @@ def trial_trajectory(log: pd.DataFrame, max_harmonic_per_cycle: int = 10, label:
 
 
 def cycle_trajectories(log: pd.DataFrame, max_harmonic: int = 10) -> list[LoadTrajectory]:
-    """One measured :class:`LoadTrajectory` per whole load cycle of a trial."""
+    """One measured :class:`LoadTrajectory` per whole load cycle of a trial.
+
+    Parameters
+    ----------
+    log : DataFrame
+        One trial with derived columns.
+    max_harmonic : int, default 10
+        Harmonics kept per cycle."""
     out = []
     for _, c in log.groupby("cycle", sort=True):
         out.append(trial_trajectory(c, max_harmonic_per_cycle=max_harmonic))
@@ -230,6 +262,8 @@ def gait_trajectory(path, joint: str = "knee", body_mass_kg: float = 70.0, deriv
         columns as published.
     allow_open : bool, default True
         With ``"spectral"``: close an open cycle (warn) rather than refuse.
+    label : str, optional
+        Name shown in plots (default: file, joint and mass).
     """
     if joint not in ("knee", "ankle"):
         raise ValueError(f"joint must be 'knee' or 'ankle', got {joint!r}")

@@ -255,7 +255,14 @@ def _velocity_norm_value(x, p):
 
 
 def default_breakpoints(tasks_or_traj, segments: int) -> np.ndarray:
-    """Equal-width torque segments covering every task's torque range and zero [N·m]."""
+    """Equal-width torque segments covering every task's torque range and zero [N·m].
+
+    Parameters
+    ----------
+    tasks_or_traj : LoadTrajectory, Task or sequence
+        The task(s) whose torque range is divided.
+    segments : int
+        Number of segments."""
     tasks = _as_tasks(tasks_or_traj, None)
     segments = as_int("segments", segments, minimum=1)
     lo = min(float(t.trajectory.torque_nm.min()) for t in tasks)

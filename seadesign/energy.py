@@ -209,6 +209,11 @@ def energy_exact_curve(traj: LoadTrajectory, actuator: ActuatorParams, complianc
 
     Vectorised over the compliances (one matrix of samples × compliances), for
     grid searches and plots.
+
+    Parameters
+    ----------
+    compliances_rad_per_nm : array_like
+        Linear-spring compliances to evaluate [rad/(N·m)].
     """
     _check(traj, actuator)
     alpha = as_array("compliances_rad_per_nm", np.atleast_1d(compliances_rad_per_nm))
@@ -225,7 +230,13 @@ def energy_exact_curve(traj: LoadTrajectory, actuator: ActuatorParams, complianc
 
 
 def energy_convex_curve(traj: LoadTrajectory, actuator: ActuatorParams, compliances_rad_per_nm) -> np.ndarray:
-    """:func:`energy_convex` of a linear spring at many compliances at once [J]."""
+    """:func:`energy_convex` of a linear spring at many compliances at once [J].
+
+    Parameters
+    ----------
+    compliances_rad_per_nm : array_like
+        Linear-spring compliances to evaluate [rad/(N·m)].
+    """
     _check(traj, actuator)
     alpha = as_array("compliances_rad_per_nm", np.atleast_1d(compliances_rad_per_nm))
     c = energy_coefficients(traj, actuator)

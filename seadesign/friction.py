@@ -53,7 +53,18 @@ class FrictionFit:
 
 
 def spring_side_torque_nm(spring_torque_nm, motor_velocity_rad_per_s, gear_ratio, coulomb_nm, viscous_nm_s_per_rad):
-    """Right-hand side of eq. 13, :math:`\\tau_s/r - \\mu_t\\,\\mathrm{sign}(\\dot q_m) - b_{mt}\\dot q_m` [N·m]."""
+    """Right-hand side of eq. 13, :math:`\\tau_s/r - \\mu_t\\,\\mathrm{sign}(\\dot q_m) - b_{mt}\\dot q_m` [N·m].
+
+    Parameters
+    ----------
+    spring_torque_nm : array_like
+        Spring torque [N·m].
+    motor_velocity_rad_per_s : array_like
+        Motor velocity [rad/s].
+    gear_ratio : float
+        Reduction ratio [-].
+    coulomb_nm, viscous_nm_s_per_rad : float
+        Transmission friction [N·m], [N·m·s/rad]."""
     tau_s = as_array("spring_torque_nm", spring_torque_nm)
     v = as_array("motor_velocity_rad_per_s", motor_velocity_rad_per_s)
     same_length(spring_torque_nm=tau_s, motor_velocity_rad_per_s=v)
@@ -68,6 +79,13 @@ def motor_side_torque_nm(current_a, motor_velocity_rad_per_s, motor_acceleration
 
     ``motor_viscous_nm_s_per_rad`` is the motor-side viscous coefficient of
     eq. 12; by default the actuator's lumped :math:`b_m`.
+
+    Parameters
+    ----------
+    current_a : array_like
+        q-axis current [A].
+    motor_velocity_rad_per_s, motor_acceleration_rad_per_s2 : array_like
+        Motor kinematics [rad/s], [rad/s²].
     """
     i = as_array("current_a", current_a)
     v = as_array("motor_velocity_rad_per_s", motor_velocity_rad_per_s)

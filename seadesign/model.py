@@ -86,6 +86,11 @@ def velocity_sign(dq, traj: LoadTrajectory, actuator: ActuatorParams) -> np.ndar
     A motor velocity below :math:`10^{-9}\,r\max|\dot q_l|` is rounding
     noise of an exact standstill (e.g. eq. 7 at :math:`\alpha = A_q/A_\tau`), and
     gets sign 0 as the paper's :math:`\mathrm{sign}(0)=0`.
+
+    Parameters
+    ----------
+    dq : array_like
+        Motor velocity [rad/s].
     """
     scale = 1e-9 * actuator.gear_ratio * (float(np.max(np.abs(traj.velocity_rad_per_s))) + 1e-300)
     dq = np.asarray(dq)
@@ -118,12 +123,19 @@ def motor_torque_nm(traj: LoadTrajectory, actuator: ActuatorParams, spring, fric
 
 
 def motor_current_a(traj: LoadTrajectory, actuator: ActuatorParams, spring, friction: bool = True) -> np.ndarray:
-    """q-axis motor current :math:`i_m = \\tau_m/k_t` [A]."""
+    """q-axis motor current :math:`i_m = \\tau_m/k_t` [A].
+
+    ``friction`` (default True) includes the Coulomb term of eq. 1, as in
+    :func:`motor_torque_nm`.
+    """
     return motor_torque_nm(traj, actuator, spring, friction) / actuator.torque_constant_nm_per_a
 
 
 def supply_voltage_v(traj: LoadTrajectory, actuator: ActuatorParams, spring, friction: bool = True) -> np.ndarray:
     """Supply voltage from eq. 5 (inductance neglected) [V].
+
+    ``friction`` (default True) includes the Coulomb term of eq. 1, as in
+    :func:`motor_torque_nm`.
 
     Notes
     -----
@@ -137,5 +149,9 @@ def supply_voltage_v(traj: LoadTrajectory, actuator: ActuatorParams, spring, fri
 
 
 def electrical_power_w(traj: LoadTrajectory, actuator: ActuatorParams, spring, friction: bool = True) -> np.ndarray:
-    """Electrical power :math:`i_m v_s = \\tau_m^2/k_m^2 + \\tau_m\\dot q_m` [W]."""
+    """Electrical power :math:`i_m v_s = \\tau_m^2/k_m^2 + \\tau_m\\dot q_m` [W].
+
+    ``friction`` (default True) includes the Coulomb term of eq. 1, as in
+    :func:`motor_torque_nm`.
+    """
     return motor_current_a(traj, actuator, spring, friction) * supply_voltage_v(traj, actuator, spring, friction)

@@ -56,6 +56,11 @@ def _runs(bench: pd.DataFrame):
 def thermal_check(bench: pd.DataFrame, actuator: ActuatorParams, thermal: ThermalParams) -> dict:
     """Winding temperature from each trial's measured current (eq. 6, Sec. III-A).
 
+    Parameters
+    ----------
+    bench : DataFrame
+        Bench logs (:func:`seadesign.data.load_bench`).
+
     Returns
     -------
     dict
@@ -101,6 +106,15 @@ def hour_at_current(actuator: ActuatorParams, thermal: ThermalParams, current_a:
     Returns the temperature with eq. 6 as written (resistance rising with
     temperature), without the copper coefficient, the current that gives
     ``target_c`` under eq. 6, and the ambient temperature that would.
+
+    Parameters
+    ----------
+    current_a : float, default 8.5
+        Constant RMS current [A].
+    duration_s : float, default 3600
+        Duration [s].
+    target_c : float, default 106
+        The paper's temperature [°C].
     """
     def final(i, th=thermal):
         return float(winding_temperature_constant_current(i, duration_s, actuator, th, n_points=2).winding_c[-1])
@@ -128,6 +142,15 @@ def friction_check(bench: pd.DataFrame, actuator: ActuatorParams, stack: int = 6
     motor most). Eq. 12's motor-side viscous term uses
     ``motor_viscous_nm_s_per_rad`` (0 by default: the paper lumps all viscous
     friction into the transmission, Sec. III-B).
+
+    Parameters
+    ----------
+    bench : DataFrame
+        Bench logs with derived columns.
+    stack : int, default 6
+        Stack whose trials are fitted.
+    deadband_rad_per_s : float, default 0.5
+        Velocity dead band of the fit [rad/s].
     """
     g = bench[bench.stack_springs == stack]
     if g.empty:
@@ -152,6 +175,15 @@ def optimal_compliances(bench: pd.DataFrame, actuator: ActuatorParams, frequenci
     Returns a frame with one row per trial: the optimum from the measured
     trajectory, the measured position and torque amplitudes (first harmonic)
     and their ratio, and the reference optimum (eq. 11 as commanded).
+
+    Parameters
+    ----------
+    bench : DataFrame
+        Bench logs with derived columns.
+    frequencies_hz : sequence, optional
+        Frequencies to include (all by default).
+    solver_method : str, default "auto"
+        ``method`` of :func:`~seadesign.design.design_spring`.
     """
     rows = []
     for key, g in _runs(bench):
@@ -179,6 +211,11 @@ def figure7_table(bench: pd.DataFrame, actuator: ActuatorParams, compliances: di
     ``compliances`` maps stack size to nominal compliance [rad/(N·m)]. The
     convex prediction uses each cycle's measured load position and spring
     torque, as the paper did.
+
+    Parameters
+    ----------
+    bench : DataFrame
+        Bench logs with derived columns.
     """
     rows = []
     for (f, n, trial), g in _runs(bench):
@@ -192,7 +229,14 @@ def figure7_table(bench: pd.DataFrame, actuator: ActuatorParams, compliances: di
 
 
 def figure7_shape(table: pd.DataFrame, optima: pd.DataFrame) -> pd.DataFrame:
-    """Per frequency: which stack has the least mean measured energy, is the mean curve convex, and where the optimum is."""
+    """Per frequency: which stack has the least mean measured energy, is the mean curve convex, and where the optimum is.
+
+    Parameters
+    ----------
+    table : DataFrame
+        :func:`figure7_table`.
+    optima : DataFrame
+        :func:`optimal_compliances`."""
     rows = []
     for f, g in table.groupby("frequency_hz"):
         m = g.groupby("compliance_mrad_per_nm")[["electrical_j", "convex_j"]].mean().sort_index()
@@ -220,6 +264,15 @@ def scorecard(bench: pd.DataFrame, actuator: ActuatorParams, thermal: ThermalPar
 
     ``sensor_noise`` (``{"torque_sensor_noise_nm": σ, "current_noise_a": σ}``, from the data set's
     manifest) lets the RMS-error rows split our residual into sensor noise and model error.
+
+    Parameters
+    ----------
+    bench : DataFrame
+        Bench logs with derived columns.
+    compliances : dict
+        Stack size to nominal compliance [rad/(N·m)].
+    synthetic : bool, default True
+        Label the source as the simulated bench.
     """
     src = "synthetic bench" if synthetic else "bench"
     rows = []

@@ -32,6 +32,13 @@ def segment_matrix(torque_nm, breakpoints_nm) -> np.ndarray:
 
     Segment ``j`` is ``[b_j, b_{j+1})``; the last one is closed; torques below
     ``b_0`` belong to the first segment and above ``b_m`` to the last.
+
+    Parameters
+    ----------
+    torque_nm : array_like
+        Torques [N·m].
+    breakpoints_nm : array_like
+        Increasing segment breakpoints [N·m].
     """
     tau = _torque_array(torque_nm)
     b = np.asarray(breakpoints_nm, dtype=float)
@@ -47,6 +54,13 @@ def elongation_matrix(torque_nm, breakpoints_nm) -> np.ndarray:
 
     ``A[i, j]`` is the signed length of the part of ``[0, τ_i]`` that lies in
     segment ``j`` [N·m]; the outer segments extend to ±∞.
+
+    Parameters
+    ----------
+    torque_nm : array_like
+        Torques [N·m].
+    breakpoints_nm : array_like
+        Increasing segment breakpoints [N·m].
     """
     tau = _torque_array(torque_nm)
     b = np.asarray(breakpoints_nm, dtype=float).copy()
@@ -147,7 +161,14 @@ class PiecewiseLinearSpring:
 
     @classmethod
     def uniform(cls, torque_min_nm: float, torque_max_nm: float, compliances_rad_per_nm) -> "PiecewiseLinearSpring":
-        """Segments of equal width over ``[torque_min_nm, torque_max_nm]``."""
+        """Segments of equal width over ``[torque_min_nm, torque_max_nm]``.
+
+        Parameters
+        ----------
+        torque_min_nm, torque_max_nm : float
+            Torque range covered by the segments [N·m].
+        compliances_rad_per_nm : array_like
+            One compliance per segment [rad/(N·m)]."""
         a = as_array("compliances_rad_per_nm", compliances_rad_per_nm)
         if not torque_max_nm > torque_min_nm:
             raise ValueError(f"torque_max_nm must exceed torque_min_nm, got {torque_min_nm!r}, {torque_max_nm!r}")

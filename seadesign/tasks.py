@@ -202,6 +202,16 @@ def robust_design(traj: LoadTrajectory, actuator: ActuatorParams, objective: str
     vertices; ``"worst"`` minimises the largest. ``spring_tolerance`` is the
     manufacturing tolerance of the compliance (±). Both are convex programs
     (the exact 1-D solver for linear springs).
+
+    Parameters
+    ----------
+    objective : {"expected", "worst"}
+    spring_tolerance : float
+        Compliance tolerance (±, relative).
+    torque_scale_tolerance, speed_tolerance, motor_tolerance : float
+        As in :func:`uncertainty_scenarios`.
+    **design_kw
+        Constraints for :func:`~seadesign.design.design_spring`.
     """
     if objective not in ("expected", "worst"):
         raise ValueError(f"objective must be 'expected' or 'worst', got {objective!r}")
@@ -242,6 +252,21 @@ def monte_carlo(spring, traj: LoadTrajectory, actuator: ActuatorParams, draws: i
     by independent ``1 + ε``; every ε is uniform in ± its tolerance. Energy is
     the exact eq. 8 (with Coulomb friction), per trajectory; limits are
     checked on peak motor velocity, elongation and eq. 5 voltage.
+
+    Parameters
+    ----------
+    spring : LinearSpring, PiecewiseLinearSpring or float
+        The design to check.
+    draws : int, default 10000
+        Number of draws.
+    seed : int, default 0
+        Seed of the random generator.
+    spring_tolerance, torque_scale_tolerance, speed_tolerance, motor_tolerance : float
+        Half-widths of the uniform distributions (relative).
+    max_velocity_rad_per_s, max_elongation_rad, max_voltage_v : float, optional
+        Limits to count violations of [rad/s], [rad], [V].
+    chunk : int, default 2000
+        Draws evaluated at once (memory: samples × chunk).
     """
     sp = as_spring(spring)
     n_draws = as_int("draws", draws, minimum=1)

@@ -155,6 +155,7 @@ class BenchConfig:
 
     @classmethod
     def from_dict(cls, d: dict) -> "BenchConfig":
+        """Rebuild a configuration from :meth:`to_dict` (e.g. a manifest's ``config``), given as ``d``."""
         d = dict(d)
         d["truth"] = BenchTruth(**d.get("truth", {}))
         d["frequencies_hz"] = tuple(d["frequencies_hz"])
@@ -167,6 +168,11 @@ def stack_compliances(config: BenchConfig) -> dict:
 
     The bench has ``springs_available`` springs, each with a stiffness error
     drawn once from the seed; a stack of ``n`` uses springs ``1 … n``.
+
+    Parameters
+    ----------
+    config : BenchConfig
+        The data set's configuration.
     """
     rng = np.random.default_rng(np.random.SeedSequence([config.seed, 999]))
     errors = rng.normal(0.0, config.spring_tolerance, config.springs_available)
@@ -181,7 +187,16 @@ def stack_compliances(config: BenchConfig) -> dict:
 
 
 def trial_filename(frequency_hz: float, stack: int, trial: int) -> str:
-    """File name of one trial's log."""
+    """File name of one trial's log.
+
+    Parameters
+    ----------
+    frequency_hz : float
+        Load frequency [Hz].
+    stack : int
+        Springs in the stack.
+    trial : int
+        Trial number."""
     return f"bench_f{frequency_hz:g}hz_n{int(stack)}_t{int(trial)}.csv.gz"
 
 

@@ -163,6 +163,11 @@ def winding_temperature_constant_current(
 def steady_state_temperature(current_a: float, actuator: ActuatorParams, thermal: ThermalParams) -> tuple[float, float]:
     """Steady winding and housing temperature at a constant current [°C].
 
+    Parameters
+    ----------
+    current_a : float
+        Constant winding current [A].
+
     Notes
     -----
     At rest eq. 6 gives :math:`T_w - T_a = P(R_{wh} + R_{ha})` with

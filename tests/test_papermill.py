@@ -1,0 +1,71 @@
+"""Rerunning notebooks with papermill: new parameters take effect, unknown or bad ones are refused."""
+
+import json
+from pathlib import Path
+
+import nbformat
+import pytest
+
+from seadesign import runner
+
+pytestmark = pytest.mark.slow
+
+
+def _outputs(path):
+    nb = nbformat.read(path, 4)
+    return "\n".join(o.get("text", "") for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", []))
+
+
+def test_rerun_with_new_parameters(tmp_path):
+    params = {"frequency_hz": 4.0, "notebooks": {"01_modeling": {"n_compliances": 41}}}
+    src = (runner.NOTEBOOK_DIR / "01_modeling.ipynb").read_bytes()
+    written = runner.rerun(params, tmp_path / "run", notebooks=["01_modeling"])
+    assert [p.name for p in written] == ["01_modeling.ipynb"]
+    text = _outputs(written[0])
+    assert "sinusoid 4 Hz" in text and "n=75" in text  # 300 Hz / 4 Hz samples per cycle
+    assert (tmp_path / "run" / "figures" / "01_modeling" / "energy_curves.png").is_file()
+    assert (runner.NOTEBOOK_DIR / "01_modeling.ipynb").read_bytes() == src  # sources untouched
+
+
+def test_unknown_parameter_is_refused(tmp_path):
+    with pytest.raises(ValueError, match="unknown parameter.*frequncy_hz"):
+        runner.rerun({"frequncy_hz": 4.0}, tmp_path / "a", notebooks=["01_modeling"])
+    with pytest.raises(ValueError, match="01_modeling has no parameter.*segments"):
+        runner.rerun({"notebooks": {"01_modeling": {"segments": 3}}}, tmp_path / "b", notebooks=["01_modeling"])
+    with pytest.raises(ValueError, match="unknown notebook"):
+        runner.rerun({}, tmp_path / "c", notebooks=["99_nothing"])
+    assert not (tmp_path / "a").exists()
+
+
+def test_bad_value_stops_the_notebook_with_a_clear_message(tmp_path):
+    import papermill as pm
+
+    with pytest.raises(pm.PapermillExecutionError, match="parameter frequency_hz must be positive, got -2"):
+        runner.rerun({"frequency_hz": -2.0}, tmp_path / "d", notebooks=["01_modeling"])
+
+
+def test_non_empty_output_folder_is_refused(tmp_path):
+    (tmp_path / "e").mkdir()
+    (tmp_path / "e" / "keep.txt").write_text("mine")
+    with pytest.raises(FileExistsError, match="not empty"):
+        runner.rerun({}, tmp_path / "e", notebooks=["01_modeling"])
+
+
+def test_cli_reads_yaml(tmp_path):
+    p = tmp_path / "params.yml"
+    p.write_text("frequency_hz: 1.0\nnotebooks:\n  01_modeling: {n_compliances: 21}\n")
+    assert runner.main([str(p), "--out", str(tmp_path / "f"), "--only", "01_modeling"]) == 0
+    assert "sinusoid 1 Hz" in _outputs(tmp_path / "f" / "01_modeling.ipynb")
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({"no_such_parameter": 1}))
+    assert runner.main([str(bad), "--out", str(tmp_path / "g")]) == 2
+
+
+def test_every_notebook_has_a_documented_parameters_cell():
+    for path in runner.notebook_paths():
+        params = runner.notebook_parameters(path)
+        assert params, f"{path.name} has no parameters cell"
+        for name, info in params.items():
+            assert name in runner.CHECKS, f"{path.name}: parameter {name} has no validator"
+            assert info["help"].strip(), f"{path.name}: parameter {name} has no comment"
+            assert info["inferred_type_name"] != "None", f"{path.name}: parameter {name} has no type"
