@@ -71,7 +71,9 @@ class NonlinearResult:
 
     ``starts``: the starting points; ``solutions``: where each ended;
     ``energies_j``: exact energy at each end; ``best``: the best end point;
-    ``best_energy_j``; ``solve_time_s`` (all starts).
+    ``best_energy_j``; ``solve_time_s`` (all starts); ``worse_than_reference``:
+    for each start, whether it ended at a higher exact energy than the reference
+    compliance passed to :func:`nonlinear_optimization` (None without one).
     """
 
     starts: list
@@ -80,10 +82,11 @@ class NonlinearResult:
     best: np.ndarray
     best_energy_j: float
     solve_time_s: float
+    worse_than_reference: list | None = None
 
 
 def nonlinear_optimization(traj: LoadTrajectory, actuator: ActuatorParams, starts, segments: int = 1,
-                           breakpoints_nm=None, method: str = "Nelder-Mead") -> NonlinearResult:
+                           breakpoints_nm=None, method: str = "Nelder-Mead", reference=None) -> NonlinearResult:
     """General nonlinear optimisation (scipy) of the exact energy from several starts.
 
     Parameters
@@ -96,6 +99,11 @@ def nonlinear_optimization(traj: LoadTrajectory, actuator: ActuatorParams, start
         ``breakpoints_nm`` (equal widths over the torque range by default).
     method : str, default "Nelder-Mead"
         A derivative-free scipy method (the exact energy has kinks).
+    breakpoints_nm : array_like, optional
+        Segment breakpoints of a nonlinear spring [N·m].
+    reference : float or spring, optional
+        E.g. the convex program's optimum: each start is flagged when it ends at
+        a higher exact energy than this spring.
 
     Notes
     -----
@@ -127,4 +135,8 @@ def nonlinear_optimization(traj: LoadTrajectory, actuator: ActuatorParams, start
         es.append(f(x))
     es = np.array(es)
     k = int(np.argmin(es))
-    return NonlinearResult(list(starts), sols, es, sols[k], float(es[k]), time.perf_counter() - t0)
+    worse = None
+    if reference is not None:
+        e_ref = energy_exact(traj, actuator, reference)
+        worse = [bool(e > e_ref * (1 + 1e-9) + 1e-12) for e in es]
+    return NonlinearResult(list(starts), sols, es, sols[k], float(es[k]), time.perf_counter() - t0, worse)

@@ -11,7 +11,12 @@ For a nonlinear spring the chain rule gives
 :math:`\\ddot\\delta_s = \\alpha(\\tau_l)\\ddot\\tau_l`, i.e. eq. 7 with the
 compliance of the segment that holds each sample (the :math:`\\alpha_{s,i}` of
 eq. 9); the impulses of :math:`\\ddot\\delta_s` where the torque crosses a
-breakpoint are neglected, as in the paper's nonlinear formulation.
+breakpoint are neglected, as in the paper's nonlinear formulation. A sample
+where :math:`\\dot\\tau_l = 0` simply takes the compliance of the segment that
+holds its torque: its elongation rate is zero whatever that compliance, which
+is the paper's rule :math:`\\alpha_{s,i} = \\alpha_{s,j}` (last sample with
+:math:`\\dot\\tau_{s,j} \\ne 0`) made automatic by indexing compliance by torque
+rather than by time.
 """
 
 from __future__ import annotations

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 from ._checks import as_float, as_positive
 
-__all__ = ["ActuatorParams", "ThermalParams", "viscous_from_no_load", "RPM_TO_RAD_PER_S"]
+__all__ = ["ActuatorParams", "ThermalParams", "viscous_from_no_load", "load_actuators", "RPM_TO_RAD_PER_S"]
 
 #: One revolution per minute in rad/s.
 RPM_TO_RAD_PER_S = 2.0 * math.pi / 60.0
@@ -202,3 +202,55 @@ def viscous_from_no_load(torque_constant_nm_per_a, no_load_current_a, no_load_sp
     i_nl = as_positive("no_load_current_a", no_load_current_a)
     w_nl = as_positive("no_load_speed_rad_per_s", no_load_speed_rad_per_s)
     return kt * i_nl / w_nl
+
+
+def load_actuators(path) -> dict:
+    """Read several motors from a YAML or JSON file into ``{name: ActuatorParams}``.
+
+    Parameters
+    ----------
+    path : path
+        A mapping of motor names to either the name of a preset (``"table_i"``)
+        or a mapping of :class:`ActuatorParams` fields; a mapping may start from a
+        preset with ``preset: table_i`` and override some fields::
+
+            table_i: table_i
+            bigger_motor: {preset: table_i, torque_constant_nm_per_a: 0.2, resistance_ohm: 0.4}
+
+    Raises
+    ------
+    ValueError
+        Naming the motor and the field when a value is missing, unknown or invalid.
+    """
+    import json
+    from pathlib import Path
+
+    p = Path(path)
+    if not p.is_file():
+        raise FileNotFoundError(f"motor file {str(p)!r} does not exist")
+    text = p.read_text()
+    if p.suffix.lower() == ".json":
+        raw = json.loads(text)
+    else:
+        import yaml
+
+        raw = yaml.safe_load(text)
+    if not isinstance(raw, dict) or not raw:
+        raise ValueError(f"{p.name}: expected a mapping of motor names to parameters")
+    out = {}
+    for name, spec in raw.items():
+        try:
+            if isinstance(spec, str):
+                out[str(name)] = ActuatorParams.preset(spec)
+                continue
+            if not isinstance(spec, dict):
+                raise ValueError(f"expected a preset name or a mapping, got {spec!r}")
+            spec = dict(spec)
+            base = spec.pop("preset", None)
+            if base is not None:
+                out[str(name)] = ActuatorParams.preset(base).replace(**spec)
+            else:
+                out[str(name)] = ActuatorParams(**spec)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{p.name}: motor {name!r}: {exc}") from None
+    return out

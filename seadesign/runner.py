@@ -148,6 +148,7 @@ CHECKS = {
     "joint": _choice(("knee", "ankle")),
     "body_mass_kg": lambda n, v: _number(n, v, positive=True),
     "gait_csv": _csv_path,
+    "motors_file": _csv_path,
     "task_weights": _weights,
     "spring_tolerance": lambda n, v: _number(n, v, nonneg=True),
     "torque_scale_tolerance": lambda n, v: _number(n, v, nonneg=True),

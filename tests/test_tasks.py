@@ -135,3 +135,31 @@ def test_peak_power_bound_is_conservative(knee, actuator):
     assert np.max(electrical_power_w(knee, actuator, d.spring, friction=False)) <= pmax * (1 + 1e-9)
     dc = design_spring(knee, actuator, max_power_w=pmax, method="cvxpy", max_velocity_rad_per_s=True)
     assert dc.compliance_rad_per_nm == pytest.approx(d.compliance_rad_per_nm, rel=1e-4)
+
+
+def test_motor_file_and_multi_motor_sweep(tmp_path, knee, actuator):
+    from seadesign.parameters import load_actuators
+
+    f = tmp_path / "motors.yml"
+    f.write_text("table_i: table_i\nstrong: {preset: table_i, torque_constant_nm_per_a: 0.2, resistance_ohm: 0.3}\n")
+    motors = load_actuators(f)
+    assert motors["strong"].torque_constant_nm_per_a == 0.2 and motors["table_i"] == actuator
+    sweep = tasks.gear_ratio_sweep(knee, actuator, [20.0, 40.0], motors=motors, **LIMITS)
+    assert set(sweep.motor) == {"table_i", "strong"} and len(sweep) == 4
+    bad = tmp_path / "bad.yml"
+    bad.write_text("m1: {preset: table_i, resistance_ohm: -1}\n")
+    with pytest.raises(ValueError, match="motor 'm1'.*resistance_ohm"):
+        load_actuators(bad)
+
+
+def test_scipy_baseline_flags_worse_starts(actuator):
+    from seadesign.baselines import nonlinear_optimization
+
+    tr = sd.LoadTrajectory.sinusoid(2.0)
+    best = design_spring(tr, actuator)
+    res = nonlinear_optimization(tr, actuator, starts=[0.001, 0.02], reference=best.spring)
+    assert len(res.worse_than_reference) == 2
+    # at 8 mrad/(N·m) the motor is at rest: no scipy run can end below it on eq. 8
+    e_best = sd.energy_exact(tr, actuator, best.spring)
+    assert all(e >= e_best * (1 - 1e-9) for e in res.energies_j)
+    assert res.worse_than_reference == [e > e_best * (1 + 1e-9) + 1e-12 for e in res.energies_j]
