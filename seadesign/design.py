@@ -31,7 +31,7 @@ from typing import Sequence
 import numpy as np
 
 from ._checks import as_float, as_int, as_nonnegative, as_positive
-from .energy import energy_coefficients, energy_convex, energy_exact
+from .energy import energy_coefficients, energy_convex, energy_exact, eq9_per_sample
 from .model import (
     electrical_power_w,
     elongation_rad,
@@ -514,9 +514,7 @@ def _objective_1d_each(data, objective, alpha_values):
             if ow == 0:
                 continue
             if key in ("energy", "energy_frictionless"):
-                mu = 0.0 if key == "energy_frictionless" else 1.0
-                heat = (c.gamma1[:, None] * a + c.gamma2[:, None]) ** 2 / c.km2 + mu * c.coulomb_heat_w
-                per = heat - c.load_power_w[:, None] + mu * c.abs_weight * np.abs(x) + c.viscous_weight * x**2
+                per = eq9_per_sample(c, a, coulomb=key == "energy")
                 total += w * ow * c.dt_s * per.sum(axis=0)
             else:
                 p = key[1]
@@ -967,10 +965,7 @@ def _objective_nonlinear(data, obj, alpha, aggregate="sum"):
         x = c.load_velocity - c.torque_rate * a
         for key, ow in obj.items():
             if key in ("energy", "energy_frictionless"):
-                mu = 0.0 if key == "energy_frictionless" else 1.0
-                heat = (c.gamma1 * a + c.gamma2) ** 2 / c.km2 + mu * c.coulomb_heat_w
-                per = heat - c.load_power_w + mu * c.abs_weight * np.abs(x) + c.viscous_weight * x**2
-                total += w * ow * c.dt_s * per.sum()
+                total += w * ow * c.dt_s * eq9_per_sample(c, a, coulomb=key == "energy").sum()
             else:
                 total += w * ow * _velocity_norm_value(d.actuator.gear_ratio * x, key[1])
         totals.append(total)

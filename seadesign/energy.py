@@ -26,6 +26,7 @@ __all__ = [
     "electrical_energy_per_cycle",
     "energy_exact_curve",
     "energy_convex_curve",
+    "eq9_per_sample",
 ]
 
 
@@ -75,6 +76,28 @@ def energy_coefficients(traj: LoadTrajectory, actuator: ActuatorParams) -> Energ
         viscous_weight=bm * r**2,
         coulomb_heat_w=mu**2 / km2,
     )
+
+
+def eq9_per_sample(coef: EnergyCoefficients, alpha, coulomb: bool = True) -> np.ndarray:
+    """The summand of eq. 9 at each sample [W], for per-sample compliances ``alpha`` [rad/(N·m)].
+
+    ``alpha`` broadcasts against the samples (e.g. shape ``(n, k)`` for ``k``
+    compliances at once); ``coulomb=False`` drops the Coulomb terms (µt = 0).
+    The energy is ``coef.dt_s * sum`` over samples.
+    """
+    mu = 1.0 if coulomb else 0.0
+    shape = (-1,) + (1,) * (np.ndim(alpha) - 1) if np.ndim(alpha) > 1 else (-1,)
+    col = lambda v: np.reshape(v, shape)  # noqa: E731
+    x = col(coef.load_velocity) - col(coef.torque_rate) * alpha
+    heat = (col(coef.gamma1) * alpha + col(coef.gamma2)) ** 2 / coef.km2 + mu * coef.coulomb_heat_w
+    return heat - col(coef.load_power_w) + mu * coef.abs_weight * np.abs(x) + coef.viscous_weight * x**2
+
+
+def _compliance_grid(values) -> np.ndarray:
+    alpha = as_array("compliances_rad_per_nm", np.atleast_1d(values))
+    if np.any(alpha < 0):
+        raise ValueError(f"compliances_rad_per_nm must be non-negative, got min {alpha.min()!r}")
+    return alpha
 
 
 def _warn_if_open(traj: LoadTrajectory, name: str):
@@ -127,11 +150,7 @@ def energy_convex(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> flo
     _check(traj, actuator)
     _warn_if_open(traj, "energy_convex")
     c = energy_coefficients(traj, actuator)
-    alpha = compliance_samples(traj, spring)
-    x = c.load_velocity - c.torque_rate * alpha
-    heat = (c.gamma1 * alpha + c.gamma2) ** 2 / c.km2 + c.coulomb_heat_w
-    per_sample = heat - c.load_power_w + c.abs_weight * np.abs(x) + c.viscous_weight * x**2
-    return float(c.dt_s * np.sum(per_sample))
+    return float(c.dt_s * np.sum(eq9_per_sample(c, compliance_samples(traj, spring))))
 
 
 def energy_frictionless(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> float:
@@ -216,9 +235,7 @@ def energy_exact_curve(traj: LoadTrajectory, actuator: ActuatorParams, complianc
         Linear-spring compliances to evaluate [rad/(N·m)].
     """
     _check(traj, actuator)
-    alpha = as_array("compliances_rad_per_nm", np.atleast_1d(compliances_rad_per_nm))
-    if np.any(alpha < 0):
-        raise ValueError(f"compliances_rad_per_nm must be non-negative, got min {alpha.min()!r}")
+    alpha = _compliance_grid(compliances_rad_per_nm)
     r = actuator.gear_ratio
     a = alpha[None, :]
     dq = r * (traj.velocity_rad_per_s[:, None] - traj.torque_rate_nm_per_s[:, None] * a)
@@ -238,10 +255,5 @@ def energy_convex_curve(traj: LoadTrajectory, actuator: ActuatorParams, complian
         Linear-spring compliances to evaluate [rad/(N·m)].
     """
     _check(traj, actuator)
-    alpha = as_array("compliances_rad_per_nm", np.atleast_1d(compliances_rad_per_nm))
     c = energy_coefficients(traj, actuator)
-    a = alpha[None, :]
-    x = c.load_velocity[:, None] - c.torque_rate[:, None] * a
-    heat = (c.gamma1[:, None] * a + c.gamma2[:, None]) ** 2 / c.km2 + c.coulomb_heat_w
-    per = heat - c.load_power_w[:, None] + c.abs_weight * np.abs(x) + c.viscous_weight * x**2
-    return c.dt_s * per.sum(axis=0)
+    return c.dt_s * eq9_per_sample(c, _compliance_grid(compliances_rad_per_nm)[None, :]).sum(axis=0)

@@ -25,8 +25,23 @@ __all__ = ["ActuatorParams", "ThermalParams", "viscous_from_no_load", "load_actu
 RPM_TO_RAD_PER_S = 2.0 * math.pi / 60.0
 
 
+class _Record:
+    """Shared behaviour of the frozen parameter records."""
+
+    def replace(self, **changes):
+        """Return a copy with some fields changed (validated again)."""
+        unknown = set(changes) - {f.name for f in dataclasses.fields(self)}
+        if unknown:
+            raise TypeError(f"unknown {type(self).__name__} field(s): {sorted(unknown)}")
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        """The fields as a plain dictionary (for manifests and notebooks)."""
+        return dataclasses.asdict(self)
+
+
 @dataclass(frozen=True)
-class ActuatorParams:
+class ActuatorParams(_Record):
     """Electromechanical parameters of an SEA's motor and transmission.
 
     Parameters
@@ -83,17 +98,6 @@ class ActuatorParams:
         """Motor constant :math:`k_m = k_t/\\sqrt{R_m}` [N·m/√W]."""
         return self.torque_constant_nm_per_a / math.sqrt(self.resistance_ohm)
 
-    def replace(self, **changes) -> "ActuatorParams":
-        """Return a copy with some fields changed (validated again)."""
-        unknown = set(changes) - {f.name for f in dataclasses.fields(self)}
-        if unknown:
-            raise TypeError(f"unknown ActuatorParams field(s): {sorted(unknown)}")
-        return dataclasses.replace(self, **changes)
-
-    def to_dict(self) -> dict:
-        """The fields as a plain dictionary (for manifests and notebooks)."""
-        return dataclasses.asdict(self)
-
     @classmethod
     def table_i(cls) -> "ActuatorParams":
         """The SEA of the paper's Table I (U8-KV100 motor, 50:1 planetary gear).
@@ -123,7 +127,7 @@ class ActuatorParams:
 
 
 @dataclass(frozen=True)
-class ThermalParams:
+class ThermalParams(_Record):
     """Two-node thermal network of the motor winding (eq. 6, Fig. 2).
 
     Parameters
@@ -163,17 +167,6 @@ class ThermalParams:
             else:
                 checked = as_positive(field.name, value)
             object.__setattr__(self, field.name, checked)
-
-    def replace(self, **changes) -> "ThermalParams":
-        """Return a copy with some fields changed (validated again)."""
-        unknown = set(changes) - {f.name for f in dataclasses.fields(self)}
-        if unknown:
-            raise TypeError(f"unknown ThermalParams field(s): {sorted(unknown)}")
-        return dataclasses.replace(self, **changes)
-
-    def to_dict(self) -> dict:
-        """The fields as a plain dictionary."""
-        return dataclasses.asdict(self)
 
     @classmethod
     def table_i(cls) -> "ThermalParams":
