@@ -42,3 +42,12 @@ def gait_dir():
     if not GAIT_DIR.is_dir():
         pytest.skip(f"public gait data not found at {GAIT_DIR} (set SEADESIGN_GAIT_DIR)")
     return GAIT_DIR
+
+
+# Property tests explore new examples locally; in CI they replay a fixed sequence so that a
+# red run can be reproduced exactly (the examples still cover the whole strategy space).
+from hypothesis import settings as _settings  # noqa: E402
+
+_settings.register_profile("ci", derandomize=True, print_blob=True)
+if os.environ.get("CI"):
+    _settings.load_profile("ci")

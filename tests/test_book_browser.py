@@ -33,7 +33,7 @@ def site():
 
     class Quiet(handler.func):
         def log_message(self, *args):
-            pass
+            """Keep the request log out of the test output."""
 
     server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(Quiet, directory=str(HTML)))
     thread = threading.Thread(target=server.serve_forever, daemon=True)

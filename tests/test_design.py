@@ -29,9 +29,11 @@ def test_exact_solver_agrees_with_cvxpy(seed, mu, objective):
     tr = random_periodic(rng, n=128, harmonics=4)
     ex = design_spring(tr, act, objective)
     cv = design_spring(tr, act, objective, method="cvxpy")
-    assert ex.objective_value <= cv.objective_value * (1 + 1e-6) + 1e-9
+    assert ex.objective_value <= cv.objective_value + 1e-6 * abs(cv.objective_value) + 1e-9
     assert cv.objective_value == pytest.approx(ex.objective_value, rel=1e-6, abs=1e-9)
-    assert cv.compliance_rad_per_nm == pytest.approx(ex.compliance_rad_per_nm, rel=1e-4, abs=1e-7)
+    # the objective is flat near its minimum, so the interior-point tolerance (~1e-8 on the
+    # objective) leaves the arg-min uncertain at the ~1e-7 rad/(N·m) level
+    assert cv.compliance_rad_per_nm == pytest.approx(ex.compliance_rad_per_nm, rel=1e-3, abs=1e-6)
 
 
 def test_exact_solver_agrees_with_cvxpy_under_constraints(actuator):
@@ -101,7 +103,7 @@ def test_nonlinear_never_worse_than_linear(actuator):
         lin = design_spring(tr, actuator)
         for m in (2, 5, 12):
             nl = design_spring(tr, actuator, segments=m)
-            assert nl.objective_value <= lin.objective_value * (1 + 1e-6) + 1e-9
+            assert nl.objective_value <= lin.objective_value + 1e-6 * abs(lin.objective_value) + 1e-9
             assert np.all(nl.spring.compliances_rad_per_nm >= -1e-12)
 
 

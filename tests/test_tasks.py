@@ -33,7 +33,7 @@ def test_knee_design_beats_rigid_and_is_feasible(knee, actuator):
     assert d.peak_velocity_rad_per_s <= actuator.max_velocity_rad_per_s * (1 + 1e-9)
     assert d.peak_elongation_rad <= math.radians(15) * (1 + 1e-9)
     nl = design_spring(knee, actuator, segments=12, **LIMITS)
-    assert nl.energy_convex_j <= d.energy_convex_j * (1 + 1e-6)
+    assert nl.energy_convex_j <= d.energy_convex_j + 1e-6 * abs(d.energy_convex_j)
 
 
 @pytest.mark.parametrize("name", ["walk_Winter.csv", "run_Novacheck.csv", "stairAscent_Riener.csv",
