@@ -31,6 +31,8 @@ __all__ = [
     "figure7_table",
     "figure7_shape",
     "scorecard",
+    "bench_compliance_sweep",
+    "beyond_summary",
 ]
 
 #: The paper's quantitative claims (value, unit, where).
@@ -259,7 +261,7 @@ def _yes(flag: bool) -> str:
 
 
 def scorecard(bench: pd.DataFrame, actuator: ActuatorParams, thermal: ThermalParams, compliances: dict,
-              synthetic: bool = True, sensor_noise: dict | None = None) -> pd.DataFrame:
+              synthetic: bool = True, sensor_noise: dict | None = None, virtual_sweep=None) -> pd.DataFrame:
     """Every quantitative claim of the paper: paper value, ours, reproduced?, and the computed reason for any gap.
 
     ``sensor_noise`` (``{"torque_sensor_noise_nm": σ, "current_noise_a": σ}``, from the data set's
@@ -273,6 +275,11 @@ def scorecard(bench: pd.DataFrame, actuator: ActuatorParams, thermal: ThermalPar
         Stack size to nominal compliance [rad/(N·m)].
     synthetic : bool, default True
         Label the source as the simulated bench.
+    sensor_noise : dict, optional
+        Simulated sensor noise, see above.
+    virtual_sweep : tuple, optional
+        ``(BenchConfig, frequency_hz, compliances_rad_per_nm)``: add a row from
+        :func:`bench_compliance_sweep` (simulated bench only).
     """
     src = "synthetic bench" if synthetic else "bench"
     rows = []
@@ -375,6 +382,23 @@ def scorecard(bench: pd.DataFrame, actuator: ActuatorParams, thermal: ThermalPar
                             f"electrical energy differ by {s.mean_abs_error_pct:.0f} % on average, most near the "
                             "optimum where the motor sticks (sign² ≈ 1 fails)"),
         })
+    if virtual_sweep is not None:
+        config, f_sweep, grid = virtual_sweep
+        sw = bench_compliance_sweep(config, actuator, f_sweep, grid)
+        best = sw.loc[sw.electrical_j.idxmin()]
+        pred = float(sw.optimum_mrad_per_nm.mean())
+        step = float(np.diff(sw.compliance_mrad_per_nm).min())
+        near = sw.iloc[(sw.compliance_mrad_per_nm - pred).abs().argmin()]
+        ok = abs(best.compliance_mrad_per_nm - pred) <= step / 2 + 1e-9
+        rows.append({
+            "claim": f"virtual-spring sweep at {f_sweep:g} Hz (simulated bench only): minimum at the predicted compliance",
+            "paper": "(not measured)", "ours": f"min at {best.compliance_mrad_per_nm:.2f}, eq. 9 optimum {pred:.2f}",
+            "reproduced": _yes(ok) if ok else f"no (off by {abs(best.compliance_mrad_per_nm - pred):.2f})",
+            "explanation": (f"{len(sw)} virtual springs {step:.2f} mrad/(N·m) apart; near the optimum the motor sticks and "
+                            f"eq. 9 is {100 * (near.convex_j / near.electrical_j - 1):+.0f} % off the electrical energy "
+                            f"({1e3 * near.electrical_j:.1f} mJ measured at {near.compliance_mrad_per_nm:.2f}), which moves the "
+                            "bench's minimum; far from it the error is a few percent"),
+        })
     out = pd.DataFrame(rows)
     out.insert(1, "source", src)
     return out
@@ -425,3 +449,38 @@ def beyond_summary(actuator: ActuatorParams, gear_ratio: float = 30.0, draws: in
         ("peak electrical power of the linear optimum", f"{lin.peak_power_w:.1f} W (rigid: {rigid.peak_power_w:.1f} W)"),
     ]
     return pd.DataFrame(rows, columns=["beyond the paper", "result"])
+
+
+def bench_compliance_sweep(config, actuator: ActuatorParams, frequency_hz: float, compliances_rad_per_nm) -> pd.DataFrame:
+    """Run the simulated bench with virtual springs of any compliance, and compare energy with eq. 9.
+
+    The bench had only four stacks; a simulator can try any spring. Each virtual
+    spring runs one trial (``config.cycles`` logged cycles); returned per
+    compliance: mean electrical energy per cycle (current × eq. 5 voltage), the
+    eq. 9 prediction from that run's measured trajectory, and the eq. 9 optimum
+    of that trajectory.
+
+    Parameters
+    ----------
+    config : seadesign.testbed.BenchConfig
+        Bench configuration (e.g. from the data set's manifest).
+    frequency_hz : float
+        Load frequency [Hz].
+    compliances_rad_per_nm : sequence of float
+        Virtual spring compliances [rad/(N·m)].
+    """
+    from .testbed import simulate_trials
+
+    alphas = [float(a) for a in compliances_rad_per_nm]
+    logs = simulate_trials(config, frequency_hz, [(0, k + 1) for k in range(len(alphas))], actuator,
+                           compliances_rad_per_nm=alphas)
+    rows = []
+    for a, log in zip(alphas, logs):
+        g = _data.add_derived_columns(log, a, actuator)
+        e = electrical_energy_per_cycle(g.time_s, g.motor_current_a, g.supply_voltage_v, frequency_hz)
+        tr = _data.trial_trajectory(g)
+        cycles = e.size
+        rows.append({"compliance_mrad_per_nm": 1e3 * a, "electrical_j": float(e.mean()),
+                     "convex_j": energy_convex(tr, actuator, a) / cycles,
+                     "optimum_mrad_per_nm": 1e3 * design_spring(tr, actuator).compliance_rad_per_nm})
+    return pd.DataFrame(rows)

@@ -158,6 +158,10 @@ CHECKS = {
     "gear_ratio_max": lambda n, v: _number(n, v, positive=True),
     "gear_ratio_points": lambda n, v: _number(n, v, positive=True, integer=True),
     "seed": lambda n, v: _number(n, v, nonneg=True, integer=True),
+    "sweep_frequency_hz": lambda n, v: _number(n, v, positive=True),
+    "sweep_min_mrad_per_nm": lambda n, v: _number(n, v, positive=True),
+    "sweep_max_mrad_per_nm": lambda n, v: _number(n, v, positive=True),
+    "sweep_points": lambda n, v: _number(n, v, positive=True, integer=True),
 }
 
 
@@ -187,6 +191,8 @@ def validate_parameters(**values) -> SimpleNamespace:
     out["thermal"] = th
     if "compliance_max_mrad_per_nm" in out and out["compliance_max_mrad_per_nm"] <= out.get("compliance_min_mrad_per_nm", 0):
         raise ValueError("parameter compliance_max_mrad_per_nm must exceed compliance_min_mrad_per_nm")
+    if "sweep_max_mrad_per_nm" in out and out["sweep_max_mrad_per_nm"] <= out.get("sweep_min_mrad_per_nm", 0):
+        raise ValueError("parameter sweep_max_mrad_per_nm must exceed sweep_min_mrad_per_nm")
     if "gear_ratio_max" in out and out["gear_ratio_max"] <= out.get("gear_ratio_min", 0):
         raise ValueError("parameter gear_ratio_max must exceed gear_ratio_min")
     return SimpleNamespace(**out)

@@ -148,6 +148,7 @@ class BenchConfig:
                 raise ValueError(f"{a} must be a whole multiple of {b}, got {getattr(self, a)} / {getattr(self, b)}")
 
     def to_dict(self) -> dict:
+        """The configuration as plain data (JSON-ready), as stored in the manifest."""
         d = dataclasses.asdict(self)
         d["frequencies_hz"] = list(self.frequencies_hz)
         d["stacks"] = list(self.stacks)
@@ -155,7 +156,7 @@ class BenchConfig:
 
     @classmethod
     def from_dict(cls, d: dict) -> "BenchConfig":
-        """Rebuild a configuration from :meth:`to_dict` (e.g. a manifest's ``config``), given as ``d``."""
+        """Rebuild a configuration from :meth:`BenchConfig.to_dict` (e.g. a manifest's ``config``), given as ``d``."""
         d = dict(d)
         d["truth"] = BenchTruth(**d.get("truth", {}))
         d["frequencies_hz"] = tuple(d["frequencies_hz"])
@@ -205,7 +206,8 @@ def _trial_rng(config, frequency_hz, stack, trial):
 
 
 def simulate_trials(config: BenchConfig, frequency_hz: float, runs, actuator: ActuatorParams | None = None,
-                    thermal: ThermalParams | None = None, progress=None) -> list[pd.DataFrame]:
+                    thermal: ThermalParams | None = None, progress=None,
+                    compliances_rad_per_nm=None) -> list[pd.DataFrame]:
     """Simulate several (stack, trial) runs at one frequency, vectorised over the runs.
 
     Parameters
@@ -219,6 +221,10 @@ def simulate_trials(config: BenchConfig, frequency_hz: float, runs, actuator: Ac
         Motor data (Table I by default).
     progress : callable, optional
         Called with the number of simulated seconds done, for a progress bar.
+    compliances_rad_per_nm : sequence of float, optional
+        One compliance per run for *virtual* springs (exactly known: nominal =
+        true), e.g. a finer sweep than the stacks allow; the run's stack number
+        then only selects its random stream.
 
     Returns
     -------
@@ -231,9 +237,15 @@ def simulate_trials(config: BenchConfig, frequency_hz: float, runs, actuator: Ac
     f = as_positive("frequency_hz", frequency_hz)
     runs = [(int(s), int(t)) for s, t in runs]
     B = len(runs)
-    comp = stack_compliances(config)
-    alpha_nom = np.array([comp[s]["nominal_rad_per_nm"] for s, _ in runs])
-    k_true = np.array([1.0 / comp[s]["true_rad_per_nm"] for s, _ in runs])
+    if compliances_rad_per_nm is None:
+        comp = stack_compliances(config)
+        alpha_nom = np.array([comp[s]["nominal_rad_per_nm"] for s, _ in runs])
+        k_true = np.array([1.0 / comp[s]["true_rad_per_nm"] for s, _ in runs])
+    else:
+        alpha_nom = np.array([as_positive("compliances_rad_per_nm", a) for a in compliances_rad_per_nm])
+        if alpha_nom.size != B:
+            raise ValueError(f"compliances_rad_per_nm needs one value per run ({B}), got {alpha_nom.size}")
+        k_true = 1.0 / alpha_nom
     rngs = [_trial_rng(config, f, s, t) for s, t in runs]
 
     r, kt, r0 = act.gear_ratio, act.torque_constant_nm_per_a, act.resistance_ohm
