@@ -412,7 +412,17 @@ def _predicted_rms(actuator, f, alpha):
 
 
 def beyond_summary(actuator: ActuatorParams, gear_ratio: float = 30.0, draws: int = 10000, seed: int = 1) -> pd.DataFrame:
-    """What the paper did not do (Chapter 6), on the illustrative knee gait, as rows for the scorecard."""
+    """What the paper did not do (Chapter 6), on the illustrative knee gait, as rows for the scorecard.
+
+    Parameters
+    ----------
+    gear_ratio : float, default 30
+        Gear ratio of the single designs [-].
+    draws : int, default 10000
+        Monte Carlo draws.
+    seed : int, default 1
+        Monte Carlo seed.
+    """
     from . import tasks
 
     act = actuator.replace(gear_ratio=gear_ratio)
