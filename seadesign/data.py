@@ -156,7 +156,7 @@ def add_derived_columns(df: pd.DataFrame, stack_compliance_rad_per_nm: float, ac
     df["elongation_rad"] = df["load_position_rad"] - df["motor_position_rad"] / r
     df["spring_torque_nm"] = df["elongation_rad"] / stack_compliance_rad_per_nm
     qm = df["motor_position_rad"].to_numpy()
-    _, v, a = spectral_derivatives(qm - np.linspace(0, 0, qm.size), dt, max_harmonic=cycles * max_harmonic_per_cycle)
+    _, v, a = spectral_derivatives(qm, dt, max_harmonic=cycles * max_harmonic_per_cycle)
     df["motor_velocity_rad_per_s"] = v
     df["motor_acceleration_rad_per_s2"] = a
     df["supply_voltage_v"] = df["motor_current_a"] * actuator.resistance_ohm + actuator.torque_constant_nm_per_a * v

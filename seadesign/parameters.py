@@ -19,14 +19,37 @@ from dataclasses import dataclass
 
 from ._checks import as_float, as_positive
 
-__all__ = ["ActuatorParams", "ThermalParams", "viscous_from_no_load", "load_actuators", "RPM_TO_RAD_PER_S"]
+__all__ = ["ActuatorParams", "ThermalParams", "viscous_from_no_load", "load_actuators", "read_mapping_file", "RPM_TO_RAD_PER_S"]
 
 #: One revolution per minute in rad/s.
 RPM_TO_RAD_PER_S = 2.0 * math.pi / 60.0
 
 
 class _Record:
-    """Shared behaviour of the frozen parameter records."""
+    """Shared behaviour of the frozen parameter records.
+
+    Every field is checked on construction: positive and finite, except the
+    fields a subclass lists in ``_NONNEGATIVE`` (finite, >= 0) or ``_LOWER``
+    (finite, above a lower bound).
+    """
+
+    _NONNEGATIVE: tuple = ()
+    _LOWER: dict = {}
+
+    def __post_init__(self):
+        for field in dataclasses.fields(self):
+            name, value = field.name, getattr(self, field.name)
+            if name in self._NONNEGATIVE:
+                checked = as_float(name, value)
+                if checked < 0:
+                    raise ValueError(f"{name} must be non-negative, got {checked!r}")
+            elif name in self._LOWER:
+                checked = as_float(name, value)
+                if checked < self._LOWER[name]:
+                    raise ValueError(f"{name} must be at least {self._LOWER[name]}, got {checked!r}")
+            else:
+                checked = as_positive(name, value)
+            object.__setattr__(self, name, checked)
 
     def replace(self, **changes):
         """Return a copy with some fields changed (validated again)."""
@@ -82,16 +105,7 @@ class ActuatorParams(_Record):
     continuous_torque_nm: float
     voltage_v: float
 
-    def __post_init__(self):
-        for field in dataclasses.fields(self):
-            value = getattr(self, field.name)
-            if field.name in ("coulomb_nm", "viscous_nm_s_per_rad"):
-                checked = as_float(field.name, value)
-                if checked < 0:
-                    raise ValueError(f"{field.name} must be non-negative, got {checked!r}")
-            else:
-                checked = as_positive(field.name, value)
-            object.__setattr__(self, field.name, checked)
+    _NONNEGATIVE = ("coulomb_nm", "viscous_nm_s_per_rad")
 
     @property
     def motor_constant_nm_per_sqrt_w(self) -> float:
@@ -153,20 +167,8 @@ class ThermalParams(_Record):
     copper_coefficient_per_k: float = 0.00393
     ambient_temperature_c: float = 25.0
 
-    def __post_init__(self):
-        for field in dataclasses.fields(self):
-            value = getattr(self, field.name)
-            if field.name == "ambient_temperature_c":
-                checked = as_float(field.name, value)
-                if checked < -273.15:
-                    raise ValueError(f"{field.name} must be above absolute zero, got {checked!r}")
-            elif field.name == "copper_coefficient_per_k":
-                checked = as_float(field.name, value)
-                if checked < 0:
-                    raise ValueError(f"{field.name} must be non-negative, got {checked!r}")
-            else:
-                checked = as_positive(field.name, value)
-            object.__setattr__(self, field.name, checked)
+    _NONNEGATIVE = ("copper_coefficient_per_k",)
+    _LOWER = {"ambient_temperature_c": -273.15}
 
     @classmethod
     def table_i(cls) -> "ThermalParams":
@@ -197,6 +199,35 @@ def viscous_from_no_load(torque_constant_nm_per_a, no_load_current_a, no_load_sp
     return kt * i_nl / w_nl
 
 
+def read_mapping_file(path, what: str = "parameter file"):
+    """Read a YAML or JSON file that must hold a mapping; return ``(Path, dict)``.
+
+    Parameters
+    ----------
+    path : path
+        ``.json`` is read as JSON, anything else as YAML.
+    what : str
+        How the file is named in error messages.
+    """
+    import json
+    from pathlib import Path
+
+    p = Path(path)
+    if not p.is_file():
+        raise FileNotFoundError(f"{what} {str(p)!r} does not exist")
+    text = p.read_text()
+    if p.suffix.lower() == ".json":
+        data = json.loads(text)
+    else:
+        import yaml
+
+        data = yaml.safe_load(text)
+    data = {} if data is None else data
+    if not isinstance(data, dict):
+        raise ValueError(f"{p.name}: the {what} must hold a mapping of names to values")
+    return p, data
+
+
 def load_actuators(path) -> dict:
     """Read several motors from a YAML or JSON file into ``{name: ActuatorParams}``.
 
@@ -215,21 +246,7 @@ def load_actuators(path) -> dict:
     ValueError
         Naming the motor and the field when a value is missing, unknown or invalid.
     """
-    import json
-    from pathlib import Path
-
-    p = Path(path)
-    if not p.is_file():
-        raise FileNotFoundError(f"motor file {str(p)!r} does not exist")
-    text = p.read_text()
-    if p.suffix.lower() == ".json":
-        raw = json.loads(text)
-    else:
-        import yaml
-
-        raw = yaml.safe_load(text)
-    if not isinstance(raw, dict) or not raw:
-        raise ValueError(f"{p.name}: expected a mapping of motor names to parameters")
+    p, raw = read_mapping_file(path, what="motor file")
     out = {}
     for name, spec in raw.items():
         try:

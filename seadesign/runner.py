@@ -32,7 +32,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from types import SimpleNamespace
 
-from .parameters import ActuatorParams, ThermalParams
+from .parameters import ActuatorParams, ThermalParams, read_mapping_file
 
 __all__ = ["validate_parameters", "notebook_paths", "notebook_parameters", "rerun", "NOTEBOOK_DIR"]
 
@@ -274,19 +274,7 @@ def rerun(params: dict, out_dir, notebooks=None, force: bool = False, kernel_nam
 
 
 def _load_params(path: str) -> dict:
-    p = Path(path)
-    if not p.is_file():
-        raise FileNotFoundError(f"parameter file {path!r} does not exist")
-    text = p.read_text()
-    if p.suffix.lower() == ".json":
-        data = json.loads(text)
-    else:
-        import yaml
-
-        data = yaml.safe_load(text) or {}
-    if not isinstance(data, dict):
-        raise ValueError(f"{path}: the parameter file must hold a mapping of names to values")
-    return data
+    return read_mapping_file(path)[1]
 
 
 def main(argv=None) -> int:

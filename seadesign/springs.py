@@ -27,6 +27,13 @@ def _torque_array(torque_nm):
     return np.asarray(as_array("torque_nm", np.atleast_1d(torque_nm), min_length=1), dtype=float)
 
 
+def _breakpoints(breakpoints_nm) -> np.ndarray:
+    b = as_array("breakpoints_nm", breakpoints_nm, min_length=2)
+    if np.any(np.diff(b) <= 0):
+        raise ValueError(f"breakpoints_nm must be strictly increasing, got {b.tolist()}")
+    return b
+
+
 def segment_matrix(torque_nm, breakpoints_nm) -> np.ndarray:
     """Indicator matrix ``S[i, j] = 1`` if ``torque_nm[i]`` lies in segment ``j``.
 
@@ -40,8 +47,7 @@ def segment_matrix(torque_nm, breakpoints_nm) -> np.ndarray:
     breakpoints_nm : array_like
         Increasing segment breakpoints [N·m].
     """
-    tau = _torque_array(torque_nm)
-    b = np.asarray(breakpoints_nm, dtype=float)
+    tau, b = _torque_array(torque_nm), _breakpoints(breakpoints_nm)
     m = b.size - 1
     idx = np.clip(np.searchsorted(b, tau, side="right") - 1, 0, m - 1)
     S = np.zeros((tau.size, m))
@@ -62,8 +68,7 @@ def elongation_matrix(torque_nm, breakpoints_nm) -> np.ndarray:
     breakpoints_nm : array_like
         Increasing segment breakpoints [N·m].
     """
-    tau = _torque_array(torque_nm)
-    b = np.asarray(breakpoints_nm, dtype=float).copy()
+    tau, b = _torque_array(torque_nm), _breakpoints(breakpoints_nm)
     lo, hi = b[:-1].copy(), b[1:].copy()
     lo[0], hi[-1] = -np.inf, np.inf
     t = tau[:, None]

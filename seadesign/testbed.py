@@ -347,7 +347,7 @@ def simulate_trials(config: BenchConfig, frequency_hz: float, runs, actuator: Ac
             t_log[j] = j / config.sample_rate_hz
             ref_q[j] = aq * math.sin(w_ref * t)
             ref_t[j] = at * math.sin(w_ref * t)
-            logs["qm"][j] = np.floor((qm + enc_off_m) / q_motor) * q_motor - enc_off_m * 0
+            logs["qm"][j] = np.floor((qm + enc_off_m) / q_motor) * q_motor
             logs["ql"][j] = np.floor((ql + enc_off_l) / q_load) * q_load
             logs["cur"][j] = cur
             logs["futek"][j] = futek
@@ -433,7 +433,6 @@ def generate_dataset(out_dir, config: BenchConfig | None = None, overwrite: bool
             )
     from tqdm.auto import tqdm
 
-    total = sum((config.warmup_cycles + config.cycles) / f for f in {p[0] for p in plan} for _ in [0]) * 0
     by_freq = {}
     for f, s, t in plan:
         by_freq.setdefault(f, []).append((s, t))

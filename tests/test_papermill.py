@@ -69,3 +69,20 @@ def test_every_notebook_has_a_documented_parameters_cell():
             assert name in runner.CHECKS, f"{path.name}: parameter {name} has no validator"
             assert info["help"].strip(), f"{path.name}: parameter {name} has no comment"
             assert info["inferred_type_name"] != "None", f"{path.name}: parameter {name} has no type"
+
+
+def test_validate_parameters_guards_data_and_names(tmp_path):
+    from seadesign.data import bench_dir
+
+    with pytest.raises(ValueError, match="never write into the data folder"):
+        runner.validate_parameters(output_dir=str(bench_dir()))
+    with pytest.raises(ValueError, match="unknown parameter"):
+        runner.validate_parameters(frequency=2.0)
+    with pytest.raises(ValueError, match="actuator_preset"):
+        runner.validate_parameters(actuator_preset="tabel_i")
+    with pytest.raises(ValueError, match="data_dir.*does not exist"):
+        runner.validate_parameters(data_dir=str(tmp_path / "nope"))
+    with pytest.raises(ValueError, match="frequencies_hz\\[1\\] must be positive"):
+        runner.validate_parameters(frequencies_hz=[1.0, -2.0])
+    p = runner.validate_parameters(actuator_preset="table_i", output_dir=str(tmp_path / "figs"))
+    assert p.actuator.gear_ratio == 50 and p.output_dir.is_dir()
