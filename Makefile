@@ -19,11 +19,11 @@ book: $(STAMP)  ## build the book into _build/html (notebooks executed, warnings
 test: $(STAMP)  ## unit, property, notebook (nbval), papermill and browser tests
 	$(BIN)/python -m pytest
 
-data: $(STAMP)  ## regenerate the simulated bench data set into data/bench (refuses to overwrite)
-	$(BIN)/python -m seadesign.testbed --out data/bench
+data: $(STAMP)  ## regenerate the simulated bench data set into data/bench (refuses to overwrite; make data FORCE=--force)
+	$(BIN)/python -m seadesign.testbed --out data/bench $(FORCE)
 
 rerun: $(STAMP)  ## rerun every notebook with PARAMS=file.yml into OUT=runs/NAME
-	$(BIN)/python -m seadesign.rerun $(PARAMS) --out $(OUT)
+	$(BIN)/python -m seadesign.runner $(PARAMS) --out $(OUT)
 
 benchmark: $(STAMP)
 	$(BIN)/python benchmarks/bench_design.py

@@ -187,3 +187,11 @@ def test_multi_task_and_tolerance(actuator):
     assert cv.objective_value == pytest.approx(both.objective_value, rel=1e-6)
     robust = design_spring(a, actuator, max_elongation_rad=0.03, compliance_tolerance=0.1)
     assert robust.compliance_rad_per_nm * 1.1 * 5 <= 0.03 * (1 + 1e-9)
+
+
+def test_solver_failure_is_reported_with_status(actuator):
+    from seadesign.design import SolverError
+
+    with pytest.raises(SolverError) as err:
+        design_spring(sd.LoadTrajectory.sinusoid(1.0), actuator, segments=3, solver="NOT_A_SOLVER")
+    assert err.value.status == "solver_error" and "NOT_A_SOLVER" in str(err.value)

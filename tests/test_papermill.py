@@ -62,9 +62,15 @@ def test_cli_reads_yaml(tmp_path):
 
 
 def test_every_notebook_has_a_documented_parameters_cell():
+    import re
+
     for path in runner.notebook_paths():
         params = runner.notebook_parameters(path)
         assert params, f"{path.name} has no parameters cell"
+        nb = nbformat.read(path, 4)
+        cell = next(c for c in nb.cells if "parameters" in c.metadata.get("tags", []))
+        declared = re.findall(r"^([a-z_][a-z0-9_]*)\s*:", cell.source, flags=re.M)
+        assert sorted(declared) == sorted(params), f"{path.name}: papermill could not parse {set(declared) - set(params)}"
         for name, info in params.items():
             assert name in runner.CHECKS, f"{path.name}: parameter {name} has no validator"
             assert info["help"].strip(), f"{path.name}: parameter {name} has no comment"
