@@ -106,8 +106,11 @@ def hour_at_current(actuator: ActuatorParams, thermal: ThermalParams, current_a:
     """Winding temperature after an hour at a constant RMS current, and what would give the paper's value.
 
     Returns the temperature with eq. 6 as written (resistance rising with
-    temperature), without the copper coefficient, the current that gives
-    ``target_c`` under eq. 6, and the ambient temperature that would.
+    temperature), without the copper coefficient, with the per-phase
+    resistance (half the terminal resistance) and with the three-phase loss
+    :math:`\\tfrac32 i_q^2 R_{phase}` (0.75 of the terminal resistance), the
+    current that gives ``target_c`` under eq. 6, the resistance that would, and
+    the ambient temperature that would.
 
     Parameters
     ----------
@@ -124,8 +127,15 @@ def hour_at_current(actuator: ActuatorParams, thermal: ThermalParams, current_a:
     no_cu = thermal.replace(copper_coefficient_per_k=0.0)
     current_for_target = brentq(lambda i: final(i) - target_c, 0.1, current_a * 2)
     rise = final(current_a) - thermal.ambient_temperature_c
+
+    def final_with_resistance(r_ohm):
+        return float(winding_temperature_constant_current(current_a, duration_s, actuator.replace(resistance_ohm=r_ohm),
+                                                          thermal, n_points=2).winding_c[-1])
+
     return {
         "final_c": final(current_a),
+        "final_per_phase_resistance_c": final_with_resistance(actuator.resistance_ohm / 2),
+        "final_three_phase_power_c": final_with_resistance(0.75 * actuator.resistance_ohm),
         "final_without_copper_coefficient_c": final(current_a, no_cu),
         "current_for_target_a": current_for_target,
         "ambient_for_target_c": target_c - rise,
@@ -197,12 +207,14 @@ def optimal_compliances(bench: pd.DataFrame, actuator: ActuatorParams, frequenci
         n = tr.n_samples
         cycles = int(round(n * tr.dt_s * f))
         q1 = 2 * abs(np.fft.rfft(tr.position_rad)[cycles]) / n
+        q_ref = 2 * abs(np.fft.rfft(g["reference_load_position_rad"].to_numpy())[cycles]) / n
         t1 = 2 * abs(np.fft.rfft(tr.torque_nm)[cycles]) / n
         ref = design_spring(LoadTrajectory.sinusoid(f), actuator, method=solver_method)
         rows.append({"frequency_hz": f, "stack_springs": key[1], "trial": key[2],
                      "optimum_measured_mrad_per_nm": 1e3 * best.compliance_rad_per_nm,
                      "optimum_reference_mrad_per_nm": 1e3 * ref.compliance_rad_per_nm,
-                     "position_amplitude_rad": q1, "torque_amplitude_nm": t1,
+                     "position_amplitude_rad": q1, "reference_position_amplitude_rad": q_ref,
+                     "torque_amplitude_nm": t1,
                      "amplitude_ratio_mrad_per_nm": 1e3 * q1 / t1})
     return pd.DataFrame(rows)
 
@@ -288,17 +300,20 @@ def scorecard(bench: pd.DataFrame, actuator: ActuatorParams, thermal: ThermalPar
         ours = g["optimum_measured_mrad_per_nm"]
         ref = g["optimum_reference_mrad_per_nm"].iloc[0]
         ratio = g["amplitude_ratio_mrad_per_nm"].mean()
-        ok = abs(ours.mean() - 8.1) <= 0.05
+        paper_opt = PAPER["optimal_compliance_mrad_per_nm"][0]
+        ok = abs(ours.mean() - paper_opt) <= 0.05
+        commanded = float(g["reference_position_amplitude_rad"].mean())
         rows.append({
             "claim": f"optimal compliance at {f:g} Hz [mrad/(N·m)]",
-            "paper": 8.1, "ours": round(float(ours.mean()), 2),
+            "paper": paper_opt, "ours": round(float(ours.mean()), 2),
             "reproduced": _yes(ok) if ok else "no (mechanism yes)",
             "explanation": (
                 f"eq. 9 on the commanded eq. 11 gives {ref:.2f} exactly (motor at rest when α = 0.04/5); on the {src} "
                 f"logs the optimum tracks the measured amplitude ratio A_q/A_τ = {ratio:.2f} (mean over trials, "
                 f"range {ours.min():.2f}–{ours.max():.2f}): the load loop lets the position fall "
-                f"{100 * (1 - g['position_amplitude_rad'].mean() / 0.04):.1f} % short of 0.04 rad. The paper's 8.1 "
-                f"implies its measured ratio was 1.3 % above the commanded one."
+                f"{100 * (1 - g['position_amplitude_rad'].mean() / commanded):.1f} % short of the commanded "
+                f"{commanded:.3g} rad. The paper's {paper_opt} implies its measured ratio was "
+                f"{100 * (paper_opt / ref - 1):.1f} % above the commanded one."
             ),
         })
     th = thermal_check(bench, actuator, thermal)
@@ -330,8 +345,10 @@ def scorecard(bench: pd.DataFrame, actuator: ActuatorParams, thermal: ThermalPar
         "explanation": (f"eq. 6 with Table I and T_a = {thermal.ambient_temperature_c:g} °C. Without the copper "
                         f"coefficient it gives {hr['final_without_copper_coefficient_c']:.1f} °C; 106 °C needs "
                         f"{hr['current_for_target_a']:.2f} A, or an ambient of {hr['ambient_for_target_c']:.1f} °C, or "
-                        f"R_m = {1e3 * hr['resistance_for_target_ohm']:.0f} mΩ (a per-phase rather than terminal "
-                        "resistance would do it): the paper's inputs for this number are not all stated."),
+                        f"R_m = {1e3 * hr['resistance_for_target_ohm']:.0f} mΩ. Neither the per-phase resistance "
+                        f"(R_m/2: {hr['final_per_phase_resistance_c']:.1f} °C) nor the three-phase loss "
+                        f"(0.75 R_m: {hr['final_three_phase_power_c']:.1f} °C) gives it: the paper's inputs for this "
+                        "number are not all stated."),
     })
     fr = friction_check(bench, actuator)
     fit, rms = fr["fit"], fr["rms"].set_index("frequency_hz")
