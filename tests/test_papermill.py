@@ -92,3 +92,10 @@ def test_validate_parameters_guards_data_and_names(tmp_path):
         runner.validate_parameters(frequencies_hz=[1.0, -2.0])
     p = runner.validate_parameters(actuator_preset="table_i", output_dir=str(tmp_path / "figs"))
     assert p.actuator.gear_ratio == 50 and p.output_dir.is_dir()
+
+
+def test_rerun_never_writes_into_the_notebooks_folder():
+    with pytest.raises(ValueError, match="must not be the notebooks folder"):
+        runner.rerun({}, runner.NOTEBOOK_DIR, notebooks=["01_modeling"], force=True)
+    with pytest.raises(ValueError, match="must not be the notebooks folder"):
+        runner.rerun({}, runner.NOTEBOOK_DIR / "out", notebooks=["01_modeling"], force=True)
