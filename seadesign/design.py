@@ -558,8 +558,13 @@ def _convex_scalar_min(f, data, lo, hi):
             if np.any(nz):
                 zmax = max(zmax, float(np.max(np.abs(qd[nz] / td[nz]))))
         hi = max(lo, 0.0) + 10.0 * max(zmax, 1e-3)
-        while f(hi * 2) < f(hi):
+        for _ in range(200):  # a convex objective that still decreases here is unbounded below
+            if f(hi * 2) >= f(hi):
+                break
             hi *= 2
+        else:
+            raise SolverError("the objective keeps decreasing with compliance: set max_compliance_rad_per_nm",
+                              "unbounded")
     if hi - lo <= 0:
         return lo
     res = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": 1e-13 * max(1.0, hi)})
