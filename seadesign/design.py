@@ -926,8 +926,8 @@ def _report(spring, alpha, data, obj, cons, scales, method, solver, status, elap
         pk_d = max(pk_d, float(np.max(np.abs(elongation_rad(tr, spring)))))
         pk_t = max(pk_t, float(np.max(np.abs(motor_torque_nm(tr, act, spring)))))
         pk_u = max(pk_u, float(np.max(np.abs(supply_voltage_v(tr, act, spring)))))
-        pk_p = max(pk_p, float(np.max(electrical_power_w(tr, act, spring))))
         entry["peak_power_w"] = float(np.max(electrical_power_w(tr, act, spring)))
+        pk_p = max(pk_p, entry["peak_power_w"])
     values = {}
     active = []
     for con in cons:

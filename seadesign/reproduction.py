@@ -72,13 +72,14 @@ def thermal_check(bench: pd.DataFrame, actuator: ActuatorParams, thermal: Therma
         highest RMS current), ``trace`` and ``rms_trace`` (its
         :class:`~seadesign.thermal.ThermalResult` for the measured and the RMS current).
     """
-    rows = []
+    rows, traces = [], {}
     for key, g in _runs(bench):
         i = g["motor_current_a"].to_numpy()
         t = g["time_s"].to_numpy()
         res = winding_temperature(t, i, actuator, thermal)
         rms = float(np.sqrt(np.mean(i**2)))
         res_rms = winding_temperature(t, np.full(t.size, rms), actuator, thermal)
+        traces[key] = (res, res_rms, (t, i))
         row = dict(zip(["frequency_hz", "stack_springs", "trial"], key))
         row.update(rms_current_a=rms, max_change_k=res.max_rise_k, max_change_rms_k=res_rms.max_rise_k,
                    duration_s=float(t[-1] - t[0] + (t[1] - t[0])))
@@ -89,16 +90,8 @@ def thermal_check(bench: pd.DataFrame, actuator: ActuatorParams, thermal: Therma
     per = pd.DataFrame(rows)
     hot = per.loc[per["rms_current_a"].idxmax()]
     key = (hot["frequency_hz"], hot["stack_springs"], hot["trial"])
-    g = bench[(bench.frequency_hz == key[0]) & (bench.stack_springs == key[1]) & (bench.trial == key[2])]
-    t, i = g["time_s"].to_numpy(), g["motor_current_a"].to_numpy()
-    rms = float(np.sqrt(np.mean(i**2)))
-    return {
-        "per_trial": per,
-        "hottest": key,
-        "trace": winding_temperature(t, i, actuator, thermal),
-        "rms_trace": winding_temperature(t, np.full(t.size, rms), actuator, thermal),
-        "hottest_current": (t, i),
-    }
+    trace, rms_trace, current = traces[key]
+    return {"per_trial": per, "hottest": key, "trace": trace, "rms_trace": rms_trace, "hottest_current": current}
 
 
 def hour_at_current(actuator: ActuatorParams, thermal: ThermalParams, current_a: float = 8.5,
@@ -328,13 +321,15 @@ def scorecard(bench: pd.DataFrame, actuator: ActuatorParams, thermal: ThermalPar
     })
     hot = per["rms_current_a"].max()
     f_hot, n_hot, _ = th["hottest"]
+    paper_rms = PAPER["rms_current_a"][0]
+    model_rms = _predicted_rms(actuator, f_hot, compliances[int(n_hot)])
     rows.append({
-        "claim": "RMS current of the highest-current trajectory [A]", "paper": 1.25, "ours": round(float(hot), 2),
-        "reproduced": _yes(abs(hot - 1.25) / 1.25 < 0.1),
+        "claim": "RMS current of the highest-current trajectory [A]", "paper": paper_rms, "ours": round(float(hot), 2),
+        "reproduced": _yes(abs(hot - paper_rms) / paper_rms < 0.1),
         "explanation": (f"hottest {src} trial: {f_hot:g} Hz, {int(n_hot)} springs. Eq. 1 with Table I predicts "
-                        f"{_predicted_rms(actuator, f_hot, compliances[int(n_hot)]):.2f} A RMS for that trajectory, so "
-                        "the paper's 1.25 A needs an extra "
-                        f"{math.sqrt(max(1.25**2 - _predicted_rms(actuator, f_hot, compliances[int(n_hot)])**2, 0)):.2f} A "
+                        f"{model_rms:.2f} A RMS for that trajectory, so "
+                        f"the paper's {paper_rms} A needs an extra "
+                        f"{math.sqrt(max(paper_rms**2 - model_rms**2, 0)):.2f} A "
                         "RMS that its own Table I model does not contain (e.g. controller effort against "
                         "tracking error, torque ripple)."),
     })

@@ -131,8 +131,7 @@ def cross_task_costs(tasks: dict, actuator: ActuatorParams, weights: dict | None
             row["compliance_mrad_per_nm"] = 1e3 * d.spring.compliance_rad_per_nm
         weighted = 0.0
         for k in names:
-            cycles = 1.0
-            e = energy_convex(tasks[k], actuator, d.spring) / cycles
+            e = energy_convex(tasks[k], actuator, d.spring)
             row[f"{k} [J]"] = e
             weighted += w[k] * e / total_w
         row["weighted [J]"] = weighted
