@@ -8,6 +8,7 @@ with a bare numpy traceback or a silent NaN.
 
 from __future__ import annotations
 
+import math
 import numbers
 
 import numpy as np
@@ -36,6 +37,8 @@ def _show(value) -> str:
 
 def as_float(name: str, value) -> float:
     """Return ``value`` as a finite float or raise naming ``name``."""
+    if type(value) is float and math.isfinite(value):  # the common case, without the ABC checks below
+        return value
     if isinstance(value, bool) or not isinstance(value, (numbers.Real, np.floating, np.integer)):
         if isinstance(value, np.ndarray) and value.ndim == 0 and np.issubdtype(value.dtype, np.number):
             value = value.item()
@@ -74,6 +77,8 @@ def as_nonnegative(name: str, value) -> float:
 
 def as_int(name: str, value, minimum: int | None = None) -> int:
     """Return ``value`` as an int (no bools, no fractional floats)."""
+    if type(value) is int and (minimum is None or value >= minimum):
+        return value
     if isinstance(value, bool) or not isinstance(value, (numbers.Integral, np.integer)):
         raise TypeError(f"{name} must be an integer, got {type(value).__name__} {_show(value)}")
     value = int(value)

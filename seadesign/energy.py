@@ -31,6 +31,7 @@ __all__ = [
     "energy_exact_curve",
     "energy_convex_curve",
     "eq9_per_sample",
+    "eq9_quadratic_sums",
 ]
 
 
@@ -119,9 +120,9 @@ def coefficients_from_affine(traj: LoadTrajectory, actuator: ActuatorParams, par
     parts : MotorAffine
         :func:`seadesign.model.motor_affine` of ``traj`` and ``actuator``.
     """
-    r, bm = actuator.gear_ratio, actuator.viscous_nm_s_per_rad
     mu = coulomb_level_nm(traj.torque_nm, actuator)  # μ_t, or μ_t + c_l|τ_l|/r per sample
     km2 = actuator.motor_constant_nm_per_sqrt_w**2
+    abs_weight, heat = _coulomb_weights(mu, actuator, km2)
     # built from a validated trajectory and actuator: the field checks of the public constructor are skipped
     return EnergyCoefficients._trusted(
         dt_s=traj.dt_s,
@@ -131,10 +132,53 @@ def coefficients_from_affine(traj: LoadTrajectory, actuator: ActuatorParams, par
         torque_rate=traj.torque_rate_nm_per_s,
         load_power_w=traj.torque_nm * traj.velocity_rad_per_s / actuator.gear_efficiency,
         km2=km2,
-        abs_weight=mu * r + 2.0 * bm * mu * r / km2,
-        viscous_weight=bm * r**2,
-        coulomb_heat_w=mu**2 / km2,
+        abs_weight=abs_weight,
+        viscous_weight=actuator.viscous_nm_s_per_rad * actuator.gear_ratio**2,
+        coulomb_heat_w=heat,
     )
+
+
+def _coulomb_weights(mu, actuator: ActuatorParams, km2: float):
+    r"""Eq. 9's Coulomb weights: :math:`c_{abs} = \mu r + 2 b_m\mu r/k_m^2` [N·m] and :math:`\mu^2/k_m^2` [W]."""
+    r, bm = actuator.gear_ratio, actuator.viscous_nm_s_per_rad
+    return mu * r + 2.0 * bm * mu * r / km2, mu**2 / km2
+
+
+def eq9_quadratic_sums(dot, gamma1, gamma2, load_velocity, torque_rate, load_power_sum_w: float, dt_s: float,
+                       km2: float, viscous_weight: float):
+    r"""The smooth part of eq. 9 for one compliance :math:`\alpha`: :math:`a_2\alpha^2 + a_1\alpha + a_0` [J].
+
+    :math:`\Delta t\sum_i[(\gamma_{1i}\alpha + \gamma_{2i})^2/k_m^2 - \tau_{l,i}\dot q_{l,i}/\eta
+    + b_m r^2(\dot q_{l,i} - \dot\tau_{l,i}\alpha)^2]` expanded in powers of :math:`\alpha`
+    (the Coulomb terms are added by the caller). Written once, for any inner product
+    ``dot``: of per-sample arrays (``numpy.dot``), or of coefficient rows over the load
+    channels with the trajectory's Gram matrix (the one-pass linear design).
+
+    Parameters
+    ----------
+    dot : callable
+        Inner product over the samples, ``dot(u, v)`` [product of the units].
+    gamma1, gamma2, load_velocity, torque_rate : ndarray
+        :math:`\gamma_1` [N·m²/rad], :math:`\gamma_2` [N·m], :math:`\dot q_l` [rad/s] and
+        :math:`\dot\tau_l` [N·m/s], in the form ``dot`` takes.
+    load_power_sum_w : float
+        :math:`\sum_i\tau_{l,i}\dot q_{l,i}/\eta` [W].
+    dt_s : float
+        Sample period [s].
+    km2 : float
+        :math:`k_m^2` [N²·m²/W].
+    viscous_weight : float
+        :math:`b_m r^2` [N·m·s/rad].
+
+    Returns
+    -------
+    tuple of float
+        ``(a2, a1, a0)`` [J·(N·m/rad)², J·N·m/rad, J].
+    """
+    a2 = dt_s * (dot(gamma1, gamma1) / km2 + viscous_weight * dot(torque_rate, torque_rate))
+    a1 = dt_s * (2.0 * dot(gamma1, gamma2) / km2 - 2.0 * viscous_weight * dot(load_velocity, torque_rate))
+    a0 = dt_s * (dot(gamma2, gamma2) / km2 - load_power_sum_w + viscous_weight * dot(load_velocity, load_velocity))
+    return float(a2), float(a1), float(a0)
 
 
 def eq9_per_sample(coef: EnergyCoefficients, alpha, coulomb: bool = True) -> np.ndarray:

@@ -31,6 +31,7 @@ paper's rule :math:`\alpha_{s,i} = \alpha_{s,j}` (last sample with
 
 from __future__ import annotations
 
+import functools
 from typing import NamedTuple
 
 import numpy as np
@@ -52,6 +53,8 @@ __all__ = [
     "Affine",
     "MotorAffine",
     "motor_affine",
+    "affine_rows",
+    "CHANNELS",
     "compliance_samples",
     "elongation_rad",
     "motor_position_rad",
@@ -378,15 +381,60 @@ def motor_affine(traj: LoadTrajectory, actuator: ActuatorParams, gear_ratios=Non
     else:
         r, col = np.asarray(gear_ratios, dtype=float)[None, :], (lambda v: v[:, None])
     _check(traj, actuator)
+    return _affine_parts(col(traj.velocity_rad_per_s), col(traj.acceleration_rad_per_s2), col(traj.torque_nm),
+                         col(traj.torque_rate_nm_per_s), col(traj.torque_accel_nm_per_s2), actuator, r)
+
+
+def _affine_parts(qd, ddq_l, tau_l, td, ddtau, actuator, r) -> MotorAffine:
+    """Eqs. 7, 1 (friction neglected) and 5 split into offset and slope, evaluated by the kernels."""
     zero = 0.0  # the compliance-free or load-free input of each kernel (broadcasts)
-    dq = Affine(_eq7(col(traj.velocity_rad_per_s), zero, 0.0, r), _eq7(zero, col(traj.torque_rate_nm_per_s), 1.0, r))
-    ddq = Affine(_eq7(col(traj.acceleration_rad_per_s2), zero, 0.0, r),
-                 _eq7(zero, col(traj.torque_accel_nm_per_s2), 1.0, r))
-    tau = Affine(_eq1(ddq.offset, dq.offset, col(traj.torque_nm), actuator, 0.0, False, r),
+    dq = Affine(_eq7(qd, zero, 0.0, r), _eq7(zero, td, 1.0, r))
+    ddq = Affine(_eq7(ddq_l, zero, 0.0, r), _eq7(zero, ddtau, 1.0, r))
+    tau = Affine(_eq1(ddq.offset, dq.offset, tau_l, actuator, 0.0, False, r),
                  _eq1(ddq.slope, dq.slope, zero, actuator, 0.0, False, r))
     kt, rm = actuator.torque_constant_nm_per_a, actuator.resistance_ohm
     volt = Affine(_eq5(tau.offset, dq.offset, kt, rm), _eq5(tau.slope, dq.slope, kt, rm))
     return MotorAffine(dq, ddq, tau, volt)
+
+
+#: The load channels that eqs. 7, 1 and 5 are linear in, in the order of :func:`affine_rows`.
+CHANNELS = ("velocity_rad_per_s", "acceleration_rad_per_s2", "torque_nm", "torque_rate_nm_per_s",
+            "torque_accel_nm_per_s2")
+
+
+@functools.lru_cache(maxsize=512)
+def affine_rows(actuator: ActuatorParams) -> MotorAffine:
+    r""":func:`motor_affine` as coefficient rows over the load channels (``CHANNELS``).
+
+    Eqs. 7, 1 (friction neglected) and 5 are linear in the five load channels
+    :math:`(\dot q_l, \ddot q_l, \tau_l, \dot\tau_l, \ddot\tau_l)`, so each offset and slope is
+    ``row @ X`` for the trajectory's ``(5, n)`` channel matrix ``X``. The rows are the
+    kernels evaluated on the unit basis of the channels (not a second copy of the
+    equations); cached per actuator (the record is frozen).
+
+    Parameters
+    ----------
+    actuator : ActuatorParams
+        Motor and transmission.
+
+    Returns
+    -------
+    MotorAffine
+        Every offset and slope as a ``(5,)`` row of channel coefficients.
+
+    Examples
+    --------
+    >>> import seadesign as sd
+    >>> rows = affine_rows(sd.ActuatorParams.table_i())
+    >>> rows.velocity.slope.tolist()  # eq. 7: -r times the torque rate
+    [0.0, 0.0, 0.0, -50.0, 0.0]
+    """
+    if not isinstance(actuator, ActuatorParams):
+        raise TypeError(f"actuator must be an ActuatorParams, got {type(actuator).__name__}")
+    basis = np.eye(len(CHANNELS))
+    parts = _affine_parts(*basis, actuator, actuator.gear_ratio)
+    return MotorAffine(*(Affine(np.broadcast_to(a.offset, (5,)).copy(), np.broadcast_to(a.slope, (5,)).copy())
+                         for a in parts))
 
 
 # ---------------------------------------------------------------------------- trajectory-level functions

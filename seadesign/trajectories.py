@@ -226,8 +226,16 @@ class LoadTrajectory:
         arrays = {}
         for name in self._ARRAYS:
             arrays[name] = as_array(name, getattr(self, name), min_length=MIN_SAMPLES, max_abs=MAX_MAGNITUDE)
-            object.__setattr__(self, name, arrays[name])
         same_length(**arrays)
+        # one read-only (7, n) block whose rows are the fields: the last five are the channels
+        # that eqs. 7, 1 and 5 are linear in (seadesign.model.CHANNELS), a view without a copy
+        block = np.empty((len(self._ARRAYS), arrays["time_s"].size))
+        for k, name in enumerate(self._ARRAYS):
+            block[k] = arrays[name]
+        block.flags.writeable = False
+        for k, name in enumerate(self._ARRAYS):
+            object.__setattr__(self, name, block[k])
+        object.__setattr__(self, "_block", block)
         steps = np.diff(self.time_s)
         if np.any(steps <= 0):
             i = int(np.flatnonzero(steps <= 0)[0])

@@ -23,7 +23,7 @@ import numpy as np
 from .._checks import as_float, as_int, as_nonnegative, as_positive
 from ..parameters import ActuatorParams
 from ..springs import LinearSpring, PiecewiseLinearSpring, as_spring
-from . import convex, exact
+from . import convex, exact, linear
 from .constraints import ElongationLimit, PowerBound, TorqueLimit, VelocityLimit, VoltageLimit
 from .drive_limits import CurrentLimit, InductiveVoltageLimit, RmsCurrentLimit
 from .errors import InfeasibleDesignError, SolverError
@@ -88,6 +88,7 @@ CONSTRAINT_KEYWORDS = {
 }
 _MODIFIERS = {"max_velocity_rad_per_s": "velocity_norm", "max_power_w": "power_bound_beta",
               "max_voltage_v": "winding_inductance_h"}
+_KNOWN_LIMITS = frozenset(CONSTRAINT_KEYWORDS) | frozenset(_MODIFIERS.values())
 
 
 def build_constraints(actuator: ActuatorParams, **limits) -> list:
@@ -102,7 +103,7 @@ def build_constraints(actuator: ActuatorParams, **limits) -> list:
         ``max_torque_nm``, ``max_voltage_v``, ``winding_inductance_h``, ``max_power_w``,
         ``power_bound_beta``, ``max_current_a``, ``max_rms_current_a``.
     """
-    unknown = set(limits) - set(CONSTRAINT_KEYWORDS) - set(_MODIFIERS.values())
+    unknown = limits.keys() - _KNOWN_LIMITS
     if unknown:
         raise TypeError(f"unknown limit(s) {sorted(unknown)}; known: {sorted(CONSTRAINT_KEYWORDS)}")
     out = []
@@ -293,6 +294,17 @@ def design_spring(
                              max_voltage_v=max_voltage_v, max_power_w=max_power_w, power_bound_beta=power_bound_beta,
                              max_current_a=max_current_a, max_rms_current_a=max_rms_current_a,
                              winding_inductance_h=winding_inductance_h)
+    if (segments == 1 and breakpoints is None and method != "cvxpy" and len(tasks) == 1 and scales == [1.0]
+            and obj.energy_only):
+        t0 = time.perf_counter()
+        task = tasks[0]
+        one = linear.solve(task.trajectory, task.actuator or actuator, obj, cons, lower, upper)
+        if one is not None:  # the one-pass path (seadesign.design.linear)
+            x, table, value, flat = one
+            elapsed = time.perf_counter() - t0
+            _check_returned(table, x, x, lower, upper, "exact")
+            return SpringDesign(LinearSpring(x), obj.labels, task.weight * value, table, "exact",
+                                "piecewise-quadratic", "optimal", elapsed, tasks, actuator, not flat)
     problem = DesignProblem(tasks, actuator, segments, breakpoints, scales, aggregate)
 
     t0 = time.perf_counter()
@@ -315,12 +327,7 @@ def design_spring(
     elapsed = time.perf_counter() - t0
 
     table = constraint_table(problem, cons, alpha)
-    bad = violations(table)
-    outside = bool(np.any(alpha < lower * (1 - FEASIBILITY_RTOL))
-                   or (upper is not None and np.any(alpha > upper * (1 + FEASIBILITY_RTOL))))
-    if bad or outside:  # never return a design that breaks a constraint it was given
-        shown = "; ".join(f"{k}: {v:.9g} > {b:.9g}" for k, (v, b) in bad.items()) or "compliance bounds"
-        raise SolverError(f"the {mname} solution violates its constraints: {shown}", "infeasible_result")
+    _check_returned(table, float(np.min(alpha)), float(np.max(alpha)), lower, upper, mname)
     spring = LinearSpring(float(alpha[0])) if breakpoints is None else PiecewiseLinearSpring(breakpoints, alpha)
     value = getattr(problem, "objective_at_optimum", None)  # the exact linear solver's own evaluation
     if value is None:
@@ -333,6 +340,16 @@ def design_spring(
     else:
         unique = None
     return SpringDesign(spring, obj.labels, value, table, mname, solver_used, status, elapsed, tasks, actuator, unique)
+
+
+def _check_returned(table, alpha_min, alpha_max, lower, upper, mname):
+    """Never return a design that breaks a constraint it was given: :class:`SolverError` otherwise."""
+    bad = violations(table)
+    outside = not alpha_min >= lower * (1 - FEASIBILITY_RTOL) or (upper is not None
+                                                                and not alpha_max <= upper * (1 + FEASIBILITY_RTOL))
+    if bad or outside:
+        shown = "; ".join(f"{k}: {v:.9g} > {b:.9g}" for k, (v, b) in bad.items()) or "compliance bounds"
+        raise SolverError(f"the {mname} solution violates its constraints: {shown}", "infeasible_result")
 
 
 def _separable_applies(problem, obj, cons) -> bool:

@@ -16,12 +16,14 @@ Ties (a flat objective) go to the smallest compliance.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .errors import InfeasibleDesignError, SolverError
 
-__all__ = ["piecewise_quadratic_argmin", "piecewise_quadratic_argmin_batch", "linear_terms", "feasible_interval",
-           "solve_linear", "convex_scalar_min"]
+__all__ = ["piecewise_quadratic_argmin", "argmin_sorted", "piecewise_quadratic_argmin_batch", "linear_terms",
+           "feasible_interval", "intersect", "solve_linear", "convex_scalar_min"]
 
 
 def piecewise_quadratic_argmin(a2, a1, z, wz, lo, hi) -> float:
@@ -38,20 +40,45 @@ def piecewise_quadratic_argmin(a2, a1, z, wz, lo, hi) -> float:
     """
     if z.size:
         order = np.argsort(z, kind="stable")
-        zs, w = z[order], wz[order]
-        total = float(w.sum())
-        s = 2.0 * np.concatenate(([0.0], np.cumsum(w))) - total  # Σ w sign(α - z) on piece j
-        g = 2.0 * a2 * zs + a1  # smooth part of the subgradient at each kink
-        # first kink where the subgradient's upper end reaches 0: the minimiser is on the piece before it or at it
-        j = int(np.searchsorted(g + s[1:], 0.0, side="left"))
-        if j < zs.size and g[j] + s[j] <= 0.0:
+        zs = z[order]
+        return argmin_sorted(a2, a1, zs, np.concatenate(([0.0], np.cumsum(wz[order]))), lo, hi)
+    return argmin_sorted(a2, a1, z, np.zeros(1), lo, hi)
+
+
+def argmin_sorted(a2, a1, zs, cum, lo, hi, scale: float = 1.0) -> float:
+    """:func:`piecewise_quadratic_argmin` with the kinks sorted and their weights accumulated.
+
+    The subgradient just right of kink ``j``, :math:`2a_2z_j + a_1 + 2W_{j+1} - W`, increases
+    with ``j`` (also in floating point, as :math:`(a_2/s)z_j + W_{j+1}` for the weight scale
+    ``s``), so one binary search over the kinks finds the piece where it crosses zero.
+
+    Parameters
+    ----------
+    a2, a1 : float
+        Quadratic and linear coefficients.
+    zs : ndarray, shape (k,)
+        Kinks in increasing order [rad/(N·m)].
+    cum : ndarray, shape (k + 1,)
+        ``0`` followed by the cumulative sums of their non-negative weights (times ``scale``).
+    lo, hi : float
+        The feasible interval (``hi`` may be inf).
+    scale : float, default 1
+        Factor of every weight in ``cum`` [-]; 0 leaves no kink.
+    """
+    k = zs.shape[0]
+    if k and scale > 0:
+        total = float(cum[k])
+        # first kink where the subgradient's upper end reaches 0 (k: none)
+        j = int(np.searchsorted((a2 / scale) * zs + cum[1:], 0.5 * (total - a1 / scale), side="left"))
+        s_j = scale * (2.0 * float(cum[j]) - total)  # Σ w sign(α - z) on the piece left of kink j
+        if j < k and 2.0 * a2 * float(zs[j]) + a1 + s_j <= 0.0:
             x = float(zs[j])  # 0 is inside the subgradient at this kink
         elif a2 > 0:
-            x = -(a1 + float(s[j])) / (2.0 * a2)  # stationary point of piece j
-        elif j == zs.size:
-            x = np.inf  # a2 = 0 and the slope right of the last kink is still negative: decreasing
+            x = -(a1 + s_j) / (2.0 * a2)  # stationary point of piece j
+        elif j == k:
+            x = math.inf  # a2 = 0 and the slope right of the last kink is still negative: decreasing
         else:
-            x = -np.inf  # a2 = 0, j = 0 and the slope left of the first kink is positive: increasing
+            x = -math.inf  # a2 = 0, j = 0 and the slope left of the first kink is positive: increasing
         return min(max(x, lo), hi)
     if a2 > 0:
         return min(max(-a1 / (2 * a2), lo), hi)
@@ -101,21 +128,37 @@ def feasible_interval(problem, constraints, lower, upper):
     lower, upper : float or None
         Compliance bounds [rad/(N·m)].
     """
-    intervals = [("min_compliance_rad_per_nm", lower, np.inf)]
-    if upper is not None:
-        intervals.append(("max_compliance_rad_per_nm", -np.inf, upper))
+    intervals = []
     for con in constraints:
         lo, hi = -np.inf, np.inf
         for sc in problem.scenarios:
             a, b = con.interval(sc)
             lo, hi = max(lo, a), min(hi, b)
+        intervals.append((con, lo, hi))
+    return intersect(intervals, lower, upper)
+
+
+def intersect(intervals, lower, upper):
+    """The intersection of the constraints' compliance intervals and the bounds, or :class:`InfeasibleDesignError`.
+
+    Parameters
+    ----------
+    intervals : list of (Constraint, float, float)
+        Each constraint with the interval of compliances that meet it [rad/(N·m)].
+    lower, upper : float or None
+        Compliance bounds [rad/(N·m)].
+    """
+    named = [("min_compliance_rad_per_nm", lower, np.inf)]
+    if upper is not None:
+        named.append(("max_compliance_rad_per_nm", -np.inf, upper))
+    for con, lo, hi in intervals:
         if not lo <= hi:
             raise InfeasibleDesignError(f"{con.name}={con.bound:g} cannot be met by any compliance", [con.name])
-        intervals.append((con.name, lo, hi))
-    lo_name, lo = max(((n, a) for n, a, _ in intervals), key=lambda t: t[1])
-    hi_name, hi = min(((n, b) for n, _, b in intervals), key=lambda t: t[1])
+        named.append((con.name, lo, hi))
+    lo_name, lo = max(((n, a) for n, a, _ in named), key=lambda t: t[1])
+    hi_name, hi = min(((n, b) for n, _, b in named), key=lambda t: t[1])
     if lo > hi * (1 + 1e-12) + 1e-15:
-        shown = "; ".join(f"{n} needs [{a:.6g}, {b:.6g}] rad/(N·m)" for n, a, b in intervals if n in (lo_name, hi_name))
+        shown = "; ".join(f"{n} needs [{a:.6g}, {b:.6g}] rad/(N·m)" for n, a, b in named if n in (lo_name, hi_name))
         raise InfeasibleDesignError(f"no compliance satisfies the constraints: {shown}", [lo_name, hi_name])
     return lo, max(lo, hi)
 

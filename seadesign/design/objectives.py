@@ -20,11 +20,12 @@ from __future__ import annotations
 import abc
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from .._checks import as_float, as_nonnegative
-from ..energy import eq9_per_sample
+from ..energy import eq9_per_sample, eq9_quadratic_sums
 
 __all__ = ["Objective", "Energy", "VelocityNorm", "WeightedObjective", "parse_objective", "OBJECTIVES", "SampleTerms"]
 
@@ -168,10 +169,7 @@ class Energy(Objective):
         c = sc.coef
         dt, km2, bw = c.dt_s, c.km2, c.viscous_weight
         g1, g2, qd, td = c.gamma1, c.gamma2, c.load_velocity, c.torque_rate
-        tt, qt = float(td @ td), float(qd @ td)
-        a2 = dt * (float(g1 @ g1) / km2 + bw * tt)
-        a1 = dt * (2.0 * float(g1 @ g2) / km2 - 2.0 * bw * qt)
-        a0 = dt * (float(g2 @ g2) / km2 - float(c.load_power_w.sum()) + bw * float(qd @ qd))
+        a2, a1, a0 = eq9_quadratic_sums(np.dot, g1, g2, qd, td, float(c.load_power_w.sum()), dt, km2, bw)
         abs_w = c.abs_weight if self.coulomb else 0.0
         if np.ndim(abs_w):  # per-sample Coulomb level (load-dependent gear friction)
             a0 += dt * float(np.sum(c.coulomb_heat_w))
@@ -287,17 +285,17 @@ class WeightedObjective:
 
     parts: tuple
 
-    @property
+    @cached_property
     def labels(self) -> dict:
         """``{label: weight}`` as reported."""
         return {o.label: w for w, o in self.parts}
 
-    @property
+    @cached_property
     def energy_only(self) -> bool:
         """Whether every weighted part is an eq. 9 energy (piecewise quadratic, separable)."""
         return all(isinstance(o, Energy) for w, o in self.parts if w > 0)
 
-    @property
+    @cached_property
     def rms_only(self) -> bool:
         """Whether the objective is the RMS motor velocity alone."""
         return all(isinstance(o, VelocityNorm) and o.p == 2.0 for w, o in self.parts if w > 0)
@@ -341,6 +339,9 @@ def parse_objective(objective) -> WeightedObjective:
         See :func:`~seadesign.design.design_spring`.
     """
     if isinstance(objective, str):
+        known = _BY_NAME.get(objective)
+        if known is not None:
+            return known
         objective = {objective: 1.0}
     elif isinstance(objective, tuple) and len(objective) == 2 and objective[0] == "velocity_norm":
         objective = {objective: 1.0}
@@ -370,3 +371,7 @@ def parse_objective(objective) -> WeightedObjective:
     if all(w == 0 for w, _ in parts):
         raise ValueError("objective weights must not all be zero")
     return WeightedObjective(tuple(parts))
+
+
+#: The named objectives, parsed once (records are frozen).
+_BY_NAME = {name: parse_objective({name: 1.0}) for name in OBJECTIVES}

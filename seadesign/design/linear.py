@@ -1,0 +1,242 @@
+r"""A linear spring in one pass: the common design (one task, peak limits, eq. 9) without the general problem.
+
+For a linear spring every quantity the design needs is linear in the five load
+channels :math:`X = (\dot q_l, \ddot q_l, \tau_l, \dot\tau_l, \ddot\tau_l)` (the last
+five rows of the trajectory's storage, :data:`seadesign.model.CHANNELS`):
+
+* motor velocity (eq. 7), friction-free torque (eq. 1) and voltage (eq. 5) are
+  ``offset + slope·α`` with ``offset = o @ X`` and ``slope = s @ X`` for coefficient
+  rows ``o, s`` that :func:`seadesign.model.affine_rows` gets by evaluating the
+  kernels on the channels' unit basis (cached per actuator);
+* the smooth part of eq. 9, :math:`a_2\alpha^2 + a_1\alpha + a_0`, is a set of inner
+  products of such rows, hence quadratic forms of the trajectory's ``5 × 5`` Gram
+  matrix :math:`XX^T` (:func:`seadesign.energy.eq9_quadratic_sums` with that inner
+  product), computed once per trajectory;
+* the Coulomb term :math:`c\sum_i|\dot q_{l,i} - \dot\tau_{l,i}\alpha|` has its kinks
+  :math:`z_i = \dot q_{l,i}/\dot\tau_{l,i}` and weights :math:`\propto|\dot\tau_{l,i}|`
+  from the trajectory alone: they are sorted and accumulated once per trajectory,
+  and the exact minimiser is one pass of :func:`~seadesign.design.exact.argmin_sorted`.
+
+Each peak limit is then one row of a ``(k, n)`` matrix and all their compliance
+intervals, and their values at the optimum, come from a handful of array
+operations. :func:`~seadesign.design.design_spring` takes this path when it
+applies (one task without a tolerance, a linear spring, an eq. 9 objective, peak
+velocity, torque, voltage and elongation limits, a constant Coulomb level);
+otherwise :func:`solve` returns None and the general problem
+(:class:`~seadesign.design.problem.DesignProblem`) is built. Both paths give the
+same design; a property test holds them together.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..energy import _coulomb_weights, eq9_quadratic_sums
+from ..model import affine_rows
+from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLimit, interval_affine
+from .exact import argmin_sorted, intersect
+from .objectives import Energy
+
+__all__ = ["solve", "trajectory_sums"]
+
+_PEAK = {VelocityLimit: "velocity", TorqueLimit: "torque", VoltageLimit: "voltage"}
+_QD, _TAU, _TD = 0, 2, 3  # rows of the load channels: velocity, torque, torque rate
+
+
+class _Sums:
+    """What a linear design needs of one trajectory, whatever the actuator (computed once per trajectory)."""
+
+    __slots__ = ("X", "gram", "gram_flat", "dt", "zs", "cum_abs_td", "cum_abs_tdz", "still_abs_qd", "tau_peak",
+                 "moving", "n")
+
+    def __init__(self, traj):
+        X = traj._block[2:]
+        self.X, self.n = X, X.shape[1]
+        self.gram = X @ X.T
+        self.gram_flat = self.gram.ravel()
+        self.dt = traj.dt_s
+        qd, td = X[_QD], X[_TD]
+        moving = td != 0
+        self.moving = bool(moving.any())
+        with np.errstate(divide="ignore", invalid="ignore"):
+            z = qd[moving] / td[moving]  # compliance at which the motor rests at each sample (eq. 7)
+        order = np.argsort(z, kind="stable")
+        self.zs = z[order]
+        abs_td = np.abs(td[moving])[order]
+        self.cum_abs_td = np.concatenate(([0.0], np.cumsum(abs_td)))
+        # |τ̇_l| z = sign(τ̇_l) q̇_l, accumulated in the same order
+        self.cum_abs_tdz = np.concatenate(([0.0], np.cumsum((np.sign(td[moving]) * qd[moving])[order])))
+        self.still_abs_qd = float(np.abs(qd[~moving]).sum())
+        tau = X[_TAU]
+        self.tau_peak = max(-float(tau.min()), float(tau.max()))
+
+
+_KINDS = ("velocity", "torque", "voltage")
+
+
+class _ActuatorTerms:
+    """What a linear design needs of one actuator: the rows of eqs. 7, 1, 5 and of eq. 9's sums."""
+
+    __slots__ = ("offsets", "slopes", "quad", "abs_weight", "heat_w", "_stacked")
+
+    def __init__(self, actuator):
+        rows = affine_rows(actuator)
+        self.offsets = np.array([getattr(rows, k).offset for k in _KINDS])
+        self.slopes = np.array([getattr(rows, k).slope for k in _KINDS])
+        km2 = actuator.motor_constant_nm_per_sqrt_w ** 2
+        r = actuator.gear_ratio
+        unit = np.eye(5)
+        # eq. 9's smooth sums are bilinear in the channel rows: a2, a1, a0 = quad @ vec(G) for any Gram matrix G
+        # (the load-power term, Σ τ q̇ / η, is one entry of G and is added by the caller)
+        self.quad = np.array([
+            eq9_quadratic_sums(lambda u, v, k=k: _outer(u, v)[k], rows.torque.slope, rows.torque.offset,
+                               unit[_QD], unit[_TD], 0.0, 1.0, km2, actuator.viscous_nm_s_per_rad * r * r)
+            for k in range(25)]).T
+        self.abs_weight, self.heat_w = _coulomb_weights(actuator.coulomb_nm, actuator, km2)
+        self._stacked = {}
+
+    def stacked(self, kinds: tuple) -> np.ndarray:
+        """The offset rows of ``kinds``, then their slope rows: ``(2k, 5)``."""
+        out = self._stacked.get(kinds)
+        if out is None:
+            idx = [_KINDS.index(kind) for kind in kinds]
+            out = self._stacked[kinds] = np.concatenate((self.offsets[idx], self.slopes[idx]))
+        return out
+
+
+def _outer(u, v):
+    return np.outer(u, v).ravel()
+
+
+def _actuator_terms(actuator) -> _ActuatorTerms:
+    """The per-actuator terms, cached on the (frozen) record."""
+    terms = actuator.__dict__.get("_linear_terms")
+    if terms is None:
+        terms = _ActuatorTerms(actuator)
+        object.__setattr__(actuator, "_linear_terms", terms)
+    return terms
+
+
+
+
+def trajectory_sums(traj) -> _Sums:
+    """The per-trajectory sums of the one-pass design, cached on the (immutable) trajectory.
+
+    Parameters
+    ----------
+    traj : LoadTrajectory
+        A validated trajectory.
+    """
+    sums = traj.__dict__.get("_linear_sums")
+    if sums is None:
+        sums = _Sums(traj)
+        object.__setattr__(traj, "_linear_sums", sums)
+    return sums
+
+
+def _feasible(constraints, kinds, O, P, tau_peak, lower, upper):
+    """The compliance interval that meets every limit (peak rows ``O + P α``, elongation), or the error."""
+    if O is not None and O.shape[0]:
+        bc = np.array([con.bound for con, kind in zip(constraints, kinds) if kind is not None])[:, None]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ea, eb = (-bc - O) / P, (bc - O) / P
+        lo_k, hi_k = np.fmin(ea, eb).max(axis=1), np.fmax(ea, eb).min(axis=1)
+    intervals = []
+    j = 0
+    for con, kind in zip(constraints, kinds):
+        if kind is None:  # elongation |α τ_l| <= bound: only the largest |τ_l| binds
+            half = con.bound / tau_peak if tau_peak > 0 else math.inf
+            intervals.append((con, -half, half))
+            continue
+        lo_c, hi_c = float(lo_k[j]), float(hi_k[j])
+        if math.isnan(lo_c) or math.isnan(hi_c):  # 0/0: a zero-slope sample exactly at the bound
+            lo_c, hi_c = interval_affine(P[j], O[j], con.bound)
+        intervals.append((con, lo_c, hi_c))
+        j += 1
+    return intersect(intervals, lower, upper)
+
+
+def solve(traj, actuator, objective, constraints, lower, upper):
+    """Design a linear spring for one task in one pass, or None when this path does not apply.
+
+    Parameters
+    ----------
+    traj : LoadTrajectory
+        The task.
+    actuator : ActuatorParams
+        Motor and transmission.
+    objective : WeightedObjective
+        The objective (this path takes eq. 9 energies only).
+    constraints : list of Constraint
+        The limits (this path takes peak velocity, torque, voltage and elongation).
+    lower, upper : float or None
+        Compliance bounds [rad/(N·m)].
+
+    Returns
+    -------
+    tuple or None
+        ``(compliance, constraint table, objective value, flat)``: the exact optimum
+        [rad/(N·m)], ``name -> (value, bound)`` at it, eq. 9 there [J], and whether the
+        objective is flat in the compliance.
+    """
+    if actuator.gear_load_coulomb_fraction:
+        return None
+    heat_w = coulomb_w = 0.0
+    for w, obj in objective.parts:
+        if not isinstance(obj, Energy):
+            return None
+        heat_w += w
+        coulomb_w += w if obj.coulomb else 0.0
+    peak, kinds = [], []
+    for con in constraints:
+        kind = _PEAK.get(type(con))
+        if kind is None and type(con) is not ElongationLimit:
+            return None
+        if kind == "velocity" and con.p != math.inf:
+            return None
+        kinds.append(kind)
+        if kind is not None:
+            peak.append((con, kind))
+
+    S = trajectory_sums(traj)
+    A = _actuator_terms(actuator)
+    dt, G = S.dt, S.gram
+    quad = A.quad @ S.gram_flat  # eq. 9's a2, a1, a0 per unit weight, without the load power and Δt
+    f = heat_w * dt
+    a2, a1 = f * float(quad[0]), f * float(quad[1])
+    a0 = f * (float(quad[2]) - float(G[_TAU, _QD]) / actuator.gear_efficiency)
+    c = coulomb_w * dt * A.abs_weight  # weight of Σ|q̇_l - τ̇_l α| (and of |τ̇_l| at each kink)
+    if c > 0:
+        a0 += coulomb_w * dt * A.heat_w * S.n + c * S.still_abs_qd
+
+    # every peak limit: one row of offsets and one of slopes over the samples, all limits in one product
+    k = len(peak)
+    O = P = None
+    if k:
+        OP = A.stacked(tuple(kind for _, kind in peak)) @ S.X  # (2k, n): offsets, then slopes
+        O, P = OP[:k], OP[k:]
+    # the minimiser on the compliance bounds alone; if it meets every limit it is the optimum
+    x = argmin_sorted(a2, a1, S.zs, S.cum_abs_td, lower, math.inf if upper is None else upper, scale=c)
+    at = np.abs(O + P * x).max(axis=1).tolist() if k else []
+    if any(v > con.bound for v, (con, _) in zip(at, peak)) or any(
+            kind is None and abs(x) * S.tau_peak > con.bound for con, kind in zip(constraints, kinds)):
+        lo, hi = _feasible(constraints, kinds, O, P, S.tau_peak, lower, upper)
+        x = argmin_sorted(a2, a1, S.zs, S.cum_abs_td, lo, hi, scale=c)
+        at = np.abs(O + P * x).max(axis=1).tolist() if k else []
+    value = a2 * x * x + a1 * x + a0
+    if c > 0:  # Σ_i |q̇_l,i - τ̇_l,i x| = Σ |τ̇_l,i||x - z_i| (moving samples) + Σ |q̇_l,i| (still ones)
+        i = int(np.searchsorted(S.zs, x))
+        below, below_z = float(S.cum_abs_td[i]), float(S.cum_abs_tdz[i])
+        value += c * (x * (2.0 * below - float(S.cum_abs_td[-1])) - (2.0 * below_z - float(S.cum_abs_tdz[-1])))
+    flat = not S.moving and not np.any(A.slopes[1] @ S.X)  # no torque rate and no γ1: nothing depends on α
+    table = {}
+    j = 0
+    for con, kind in zip(constraints, kinds):
+        if kind is None:
+            table[con.name] = (abs(x) * S.tau_peak, con.bound)
+        else:
+            table[con.name] = (at[j], con.bound)
+            j += 1
+    return x, table, float(value), flat
