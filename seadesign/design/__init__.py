@@ -12,6 +12,8 @@ The package, by concept:
 * :mod:`~seadesign.design.constraints` — velocity, torque, voltage, elongation
   and power limits, one type each;
 * :mod:`~seadesign.design.exact` — the exact solver of a linear spring;
+* :mod:`~seadesign.design.linear` — the same design in one pass, for the common
+  case (one task, peak limits, eq. 9), without building the general problem;
 * :mod:`~seadesign.design.separable` — the exact decomposition solver of a
   nonlinear spring (the problem splits by segment);
 * :mod:`~seadesign.design.convex` — the CVXPY program;
