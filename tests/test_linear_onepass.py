@@ -29,7 +29,7 @@ limit_factor = st.one_of(st.none(), st.floats(0.5, 1.5))
 
 
 @settings(max_examples=60, deadline=None)
-@given(seed=st.integers(0, 10**6), mu=st.sampled_from([0.0, 0.036, 0.1]),
+@given(seed=st.integers(0, 10**6), mu=st.sampled_from([0.0, 0.036, 0.1, 2.2250738585072014e-308]),
        objective=st.sampled_from(["energy", "energy_frictionless", {"energy": 2.0, "energy_frictionless": 0.5}]),
        fv=limit_factor, fu=limit_factor, ft=limit_factor, fe=limit_factor,
        lower=st.sampled_from([0.0, 1e-3]), upper=st.sampled_from([None, 4e-3, 0.05]))

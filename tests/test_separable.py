@@ -12,7 +12,7 @@ import warnings
 import cvxpy as cp
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import example, HealthCheck, given, settings, strategies as st
 
 import seadesign as sd
 from seadesign.design import InfeasibleDesignError, design_spring, separable
@@ -26,7 +26,8 @@ ACT = sd.ActuatorParams.table_i()
 #: Clarabel at its tightest reliable tolerances (the defaults are 1e-8).
 TIGHT = dict(tol_gap_abs=1e-12, tol_gap_rel=1e-12, tol_feas=1e-12, tol_ktratio=1e-10)
 #: Largest disagreements with CVXPY seen, and how often the compliance check ran (reported at the end).
-WORST = {"objective": 0.0, "compliance": 0.0, "examples": 0, "compliance_checked": 0, "compliance_1e-7": 0}
+WORST = {"objective": 0.0, "compliance": 0.0, "examples": 0, "compliance_checked": 0, "compliance_1e-7": 0,
+         "qp": 0.0, "qp_examples": 0}
 PEAK = "max_velocity_rad_per_s (peak)"
 
 
@@ -147,7 +148,15 @@ def _check(trajs, weights, b, **lim):
     ours = ex.objective_value
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # an inaccurate CVXPY solve is checked against the tight program below
-        cv = design_spring(trajs, ACT, segments=m, breakpoints_nm=b, weights=weights, method="cvxpy", **kw)
+        cv = design_spring(trajs, ACT, segments=m, breakpoints_nm=b, weights=weights, method="cvxpy",
+                           solver="CLARABEL", **kw)  # the plain CVXPY program
+        if "velocity_norm" not in kw:  # the direct QP states it too (no RMS bound)
+            qp = design_spring(trajs, ACT, segments=m, breakpoints_nm=b, weights=weights, method="cvxpy", **kw)
+            assert qp.solver == "CLARABEL (direct QP)"
+            gap = abs(qp.objective_value - cv.objective_value) / max(abs(cv.objective_value), 1e-300)
+            WORST["qp"] = max(WORST["qp"], gap)
+            WORST["qp_examples"] += 1
+            assert abs(qp.objective_value - cv.objective_value) <= 1e-6 * abs(cv.objective_value) + 1e-12
     ref, ref_alpha = cv.objective_value, cv.spring.compliances_rad_per_nm
     tolerance = lambda r: 1e-9 * abs(r) + (1e-12 if abs(r) < 1e-3 else 0.0)  # noqa: E731
     if abs(ours - ref) > tolerance(ref):  # the default-tolerance CVXPY solve may be off: the tight program
@@ -208,6 +217,9 @@ def test_against_cvxpy(seed, m, n_tasks, zero, frictionless, tol, e_frac, v_frac
 @settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(seed=st.integers(0, 2**32 - 1), m=st.integers(2, 8), e_frac=st.floats(0.1, 0.9), zero=st.booleans(),
        lower=st.sampled_from([0.0, 1e-4]))
+# found by this test: the shared segment's optimum sat at a jump of the subgradient whose computed position
+# carried rounding, and the one-sided values evaluated at it were both the right one (1.4e-6 worse than CVXPY)
+@example(seed=1147638, m=3, e_frac=0.6875, zero=False, lower=0.0)
 def test_both_elongation_sides_active(seed, m, e_frac, zero, lower):
     """Tight elongation bounds on both sides, which share the straddling segment unless zero is a breakpoint."""
     rng = np.random.default_rng(seed)
@@ -297,7 +309,10 @@ def test_infeasible_pairs_are_named():
         with pytest.raises(InfeasibleDesignError) as exc:
             design_spring(tr, ACT, segments=4, breakpoints_nm=b, method="exact", **kw)
         with pytest.raises(InfeasibleDesignError):  # CVXPY agrees that it is infeasible
+            design_spring(tr, ACT, segments=4, breakpoints_nm=b, method="cvxpy", solver="CLARABEL", **kw)
+        with pytest.raises(InfeasibleDesignError) as by_qp:  # the direct QP hands it to the CVXPY program to name
             design_spring(tr, ACT, segments=4, breakpoints_nm=b, method="cvxpy", **kw)
+        assert by_qp.value.conflicts
         return set(exc.value.conflicts)
 
     assert conflicts(min_compliance_rad_per_nm=0.01, max_elongation_rad=1e-4) == {
@@ -350,6 +365,7 @@ def test_report_worst_disagreement(capsys):
         print(f"\n[separable] largest |objective - CVXPY|/|CVXPY| = {WORST['objective']:.3g} over {WORST['examples']} "
               f"designs; strong-convexity distance certificate on {WORST['compliance_checked']}; "
               f"segments pinned to 1e-7 by it: {WORST['compliance_1e-7']}, largest disagreement there "
-              f"{WORST['compliance']:.3g}")
+              f"{WORST['compliance']:.3g}; direct QP against the CVXPY program: largest relative objective gap "
+              f"{WORST['qp']:.3g} over {WORST['qp_examples']} designs")
     if WORST["examples"] >= 20:  # the certificate runs on most designs
         assert WORST["compliance_checked"] >= WORST["examples"] // 2

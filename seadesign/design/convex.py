@@ -50,8 +50,16 @@ def cvxpy_program(problem, objective, constraints, lower, upper):
 
 
 def _solve_once(problem, objective, constraints, lower, upper, solver):
+    if solver is None:
+        from . import qp
+
+        if qp.applies(problem, objective, constraints):
+            got = qp.solve_once(problem, objective, constraints, lower, upper)
+            if got is not None:
+                return got
     import cvxpy as cp
 
+    solver = solver or "CLARABEL"
     alpha, obj, named = cvxpy_program(problem, objective, constraints, lower, upper)
     prob = cp.Problem(obj, [c for _, group in named for c in group])
     t0 = time.perf_counter()
@@ -94,7 +102,11 @@ def solve_cvxpy(problem, objective, constraints, lower, upper, solver=None):
     lower, upper : float or None
         Compliance bounds [rad/(N·m)].
     solver : str, optional
-        CVXPY solver name (default ``"CLARABEL"``).
+        CVXPY solver name. By default a nonlinear spring with an eq. 9 objective, ``aggregate="sum"``
+        and peak and elongation limits is stated as one sparse QP and handed to Clarabel directly
+        (:mod:`~seadesign.design.qp`); everything else, an infeasible QP (so that the conflicting
+        limits are named) and any named solver go through the CVXPY program with ``"CLARABEL"``
+        by default.
 
     Returns
     -------
@@ -103,7 +115,6 @@ def solve_cvxpy(problem, objective, constraints, lower, upper, solver=None):
     """
     from .report import FEASIBILITY_RTOL
 
-    solver = solver or "CLARABEL"
     current = list(constraints)
     total = 0.0
     for _ in range(4):
@@ -123,6 +134,7 @@ def _conflicts(named, solver):
     """The smallest group of named constraints (with the compliance bounds) that is infeasible."""
     import cvxpy as cp
 
+    solver = solver or "CLARABEL"
     base, others = named[-1][1], named[:-1]
 
     def feasible(groups):

@@ -232,7 +232,11 @@ def design_spring(
         power bound and non-peak velocity norms; ``"cvxpy"``: the CVXPY program
         (:mod:`~seadesign.design.convex`); ``"auto"``: exact where it applies.
     solver : str, optional
-        CVXPY solver name (default ``"CLARABEL"``, an interior-point solver accurate to ~1e-8).
+        CVXPY solver name for ``method="cvxpy"``. By default a nonlinear spring whose program is a
+        QP (eq. 9, ``aggregate="sum"``, peak and elongation limits) is handed to Clarabel directly
+        (:mod:`~seadesign.design.qp`), everything else goes through the CVXPY program with
+        ``"CLARABEL"`` (an interior-point solver accurate to ~1e-8); naming a solver, e.g.
+        ``"CLARABEL"``, always takes the CVXPY program.
 
     Returns
     -------

@@ -49,7 +49,7 @@ def argmin_sorted(a2, a1, zs, cum, lo, hi, scale: float = 1.0) -> float:
     """:func:`piecewise_quadratic_argmin` with the kinks sorted and their weights accumulated.
 
     The subgradient just right of kink ``j``, :math:`2a_2z_j + a_1 + 2W_{j+1} - W`, increases
-    with ``j`` (also in floating point, as :math:`(a_2/s)z_j + W_{j+1}` for the weight scale
+    with ``j`` (also in floating point, as :math:`a_2z_j + sW_{j+1}` for the weight scale
     ``s``), so one binary search over the kinks finds the piece where it crosses zero.
 
     Parameters
@@ -69,7 +69,7 @@ def argmin_sorted(a2, a1, zs, cum, lo, hi, scale: float = 1.0) -> float:
     if k and scale > 0:
         total = float(cum[k])
         # first kink where the subgradient's upper end reaches 0 (k: none)
-        j = int(np.searchsorted((a2 / scale) * zs + cum[1:], 0.5 * (total - a1 / scale), side="left"))
+        j = int(np.searchsorted(a2 * zs + scale * cum[1:], 0.5 * (scale * total - a1), side="left"))
         s_j = scale * (2.0 * float(cum[j]) - total)  # Σ w sign(α - z) on the piece left of kink j
         if j < k and 2.0 * a2 * float(zs[j]) + a1 + s_j <= 0.0:
             x = float(zs[j])  # 0 is inside the subgradient at this kink

@@ -553,16 +553,27 @@ def _shared_compliance(K, A2, A1, lo, hi, s0, gp0, gm0, sides, el, lo_names):
         return df + gp0 * cp.lam_min(bp - gp0 * x) + gm0 * cm.lam_min(bm - gm0 * x)
 
     inner = lambda v: v[(v > lo0) & (v < xmax)]  # noqa: E731
-    x = np.sort(np.concatenate([[lo0], inner(z0), inner((bp - cp.PY) / gp0), inner((bm - cm.PY) / gm0), [xmax]]),
-                kind="stable")
-    up = grad(x, True)
-    i = int(np.argmax(up >= 0)) if np.any(up >= 0) else x.size - 1
-    if i == 0 or up[i] < 0:
-        return float(x[i])
-    left = float(grad(x[i:i + 1], False)[0])
-    if left <= 0:
-        return float(x[i])
-    return float(x[i - 1] + (-up[i - 1]) / (left - up[i - 1]) * (x[i] - x[i - 1]))
+    x = np.unique(np.concatenate([[lo0], inner(z0), inner((bp - cp.PY) / gp0), inner((bm - cm.PY) / gm0), [xmax]]))
+    x = x[np.concatenate([[True], np.diff(x) > 1e-13 * np.maximum(np.abs(x[1:]), 1e-300)])]  # drop near-copies
+    if x[-1] < xmax:
+        x[-1] = xmax
+    if x.size == 1:
+        return float(x[0])
+    # the subgradient is linear on each piece between breakpoints and may jump at one (a side's multiplier
+    # jumps where its curve is flat). A breakpoint's position carries rounding, so its one-sided values are
+    # not evaluated at it: each piece's end values are extrapolated from two points inside it
+    xa, xb = x[:-1], x[1:]
+    q1, q3 = xa + 0.25 * (xb - xa), xa + 0.75 * (xb - xa)
+    g1, g3 = grad(q1, True), grad(q3, True)
+    slope = (g3 - g1) / (q3 - q1)
+    ga, gb = g1 - slope * (q1 - xa), g3 + slope * (xb - q3)  # just right of xa, just left of xb
+    reach = gb >= 0
+    if not reach.any():
+        return float(xmax)  # still decreasing at the largest compliance the elongation bounds allow
+    j = int(np.argmax(reach))
+    if ga[j] >= 0:
+        return float(xa[j])  # the subgradient jumps over zero at this breakpoint (or is zero there)
+    return float(min(max(xa[j] + (-ga[j]) / (gb[j] - ga[j]) * (xb[j] - xa[j]), xa[j]), xb[j]))
 
 
 def _rms_search(solve_mu, rms, k, mu, scale):

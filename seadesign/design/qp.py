@@ -1,0 +1,154 @@
+r"""The CVXPY path's program for a nonlinear spring as one sparse QP, handed to Clarabel directly.
+
+The program is the one :func:`~seadesign.design.convex.cvxpy_program` states for an energy
+objective (``aggregate="sum"``) with per-sample peak limits and the elongation limit — the same
+minimiser — written with the structure CVXPY cannot see:
+
+* per segment :math:`s`, eq. 9 is :math:`a_{2s}\alpha_s^2 + a_{1s}\alpha_s + a_{0s} +
+  f_s(\alpha_s)` with the Coulomb part :math:`f_s(\alpha) = \sum_{k\in s} w_k|\alpha - z_k|`
+  (:func:`seadesign.design.separable` builds these sums);
+* :math:`f_s` is convex and piecewise linear, so it is the largest of its pieces: with one
+  epigraph variable :math:`t_s` per segment, :math:`t_s \ge S_k\alpha_s + c_k` for the piece right
+  of each kink (slope :math:`S_k = \sum_i w_i\,\mathrm{sign}(z_k^+ - z_i)`) and for the piece left
+  of the first, instead of one auxiliary variable and two rows per sample;
+* the per-sample limits are a box per segment, and the elongation limit two rows.
+
+So the QP has :math:`2m` variables and about ``n + 2m + 2`` sparse rows, and its data are built
+from sorted arrays in one pass. Clarabel solves it to its interior-point tolerance (~1e-8); the
+caller checks and polishes the point as for the CVXPY program (:func:`~seadesign.design.convex.solve_cvxpy`).
+An infeasible QP is handed back (None) so that the CVXPY program names the conflicting limits.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from .constraints import ElongationLimit
+
+__all__ = ["applies", "solve_once"]
+
+SOLVER_NAME = "CLARABEL (direct QP)"
+
+
+def applies(problem, objective, constraints) -> bool:
+    """Whether the direct QP states the problem: a nonlinear spring, eq. 9, ``aggregate="sum"``, peak limits.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        Tasks, scenarios and segments.
+    objective : WeightedObjective
+        The objective.
+    constraints : list of Constraint
+        The constraints.
+    """
+    from .separable import _per_sample
+
+    return (problem.breakpoints is not None and problem.aggregate == "sum" and objective.energy_only
+            and all(_per_sample(c) or isinstance(c, ElongationLimit) for c in constraints))
+
+
+def solve_once(problem, objective, constraints, lower, upper):
+    """Build the QP and solve it with Clarabel: ``(alpha, solver name, status, solve time [s])`` or None.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        A problem :func:`applies` covers.
+    objective : WeightedObjective
+        An energy objective.
+    constraints : list of Constraint
+        Peak limits and the elongation limit.
+    lower, upper : float or None
+        Compliance bounds [rad/(N·m)].
+
+    Returns
+    -------
+    tuple or None
+        None when Clarabel finds the QP infeasible (or the box is empty).
+    """
+    import clarabel
+    from scipy import sparse
+
+    from .errors import InfeasibleDesignError
+    from .separable import _box, _elongation, _energy_terms, _Kinks
+
+    m = problem.m
+    a2, a1, z, w, seg = _energy_terms(problem, objective)
+    try:
+        lo, hi, _, _ = _box(problem, constraints, lower, upper)
+    except InfeasibleDesignError:
+        return None
+    if np.any(lo > hi):
+        return None
+    K = _Kinks(z, w, seg, m)
+    # compliances in units of a typical kink (where the motor rests): a well-scaled QP; the median, since a
+    # sample with a near-zero torque rate puts its kink arbitrarily far away
+    scale = float(np.median(np.abs(K.z))) if K.nk else 0.0
+    scale = scale if scale > 0 else 1e-3
+
+    # epigraph rows  S σ u_s - t_s <= -c : the piece right of every kink, and the piece left of each segment's first
+    wz = K.w * K.z
+    cz = np.concatenate([[0.0], np.cumsum(wz)])
+    ends = K.start + K.cnt
+    zw = cz[ends] - cz[K.start]  # Σ w z per segment
+    below_wz = cz[1:] - cz[K.start][K.seg]  # Σ_{i <= k} w z within the segment
+    slopes = np.concatenate([K.S_right, -K.W])
+    icpt = np.concatenate([zw[K.seg] - 2.0 * below_wz, zw])
+    rows_seg = np.concatenate([K.seg, np.arange(m)])
+    # a piece that lies wholly outside its segment's box is below f_s on the box: its row is never active
+    nxt = np.full(K.nk, math.inf)  # right end of the piece right of kink k: the next kink of the segment
+    if K.nk:
+        same = K.seg[1:] == K.seg[:-1]
+        nxt[:-1][same] = K.z[1:][same]
+    first_z = np.full(m, math.inf)  # right end of the piece left of each segment's first kink
+    has = K.cnt > 0
+    first_z[has] = K.z[K.start[has]]
+    left_end = np.concatenate([K.z, np.full(m, -math.inf)])
+    right_end = np.concatenate([nxt, first_z])
+    keep = (right_end >= lo[rows_seg]) & (left_end <= hi[rows_seg])
+    slopes, icpt, rows_seg = slopes[keep], icpt[keep], rows_seg[keep]
+    n_epi = slopes.size
+    r = np.arange(n_epi)
+    A_epi = sparse.csc_matrix((np.concatenate([slopes * scale, -np.ones(n_epi)]),
+                               (np.concatenate([r, r]), np.concatenate([rows_seg, m + rows_seg]))), shape=(n_epi, 2 * m))
+    b_epi = -icpt
+
+    blocks, rhs = [A_epi], [b_epi]
+    eye = sparse.identity(m, format="csc")
+    zero = sparse.csc_matrix((m, m))
+    up = np.isfinite(hi)
+    if up.any():
+        blocks.append(sparse.hstack([eye[np.flatnonzero(up)], zero[np.flatnonzero(up)]], format="csc"))
+        rhs.append(hi[up] / scale)
+    blocks.append(sparse.hstack([-eye, zero], format="csc"))
+    rhs.append(-lo / scale)
+    for con in constraints:
+        if isinstance(con, ElongationLimit):
+            el = _elongation(problem, con)
+            g = np.vstack([el.g_plus, el.g_minus]) * (scale / el.bound)
+            blocks.append(sparse.hstack([sparse.csc_matrix(g), sparse.csc_matrix((2, m))], format="csc"))
+            rhs.append(np.ones(2))
+    A = sparse.vstack(blocks, format="csc")
+    b = np.concatenate(rhs)
+    P = sparse.diags(np.concatenate([2.0 * a2 * scale * scale, np.zeros(m)]), format="csc")
+    q = np.concatenate([a1 * scale, np.ones(m)])
+
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    settings.iterative_refinement_enable = False  # the point is checked and polished by the caller
+    t0 = time.perf_counter()
+    sol = clarabel.DefaultSolver(P, q, A, b, [clarabel.NonnegativeConeT(A.shape[0])], settings).solve()
+    elapsed = time.perf_counter() - t0
+    status = str(sol.status)
+    if "Infeasible" in status:
+        return None
+    if status not in ("Solved", "AlmostSolved"):
+        from .errors import SolverError
+
+        raise SolverError(f"Clarabel returned status {status!r} on the direct QP", status)
+    alpha = np.clip(np.asarray(sol.x[:m], dtype=float) * scale, lo, np.where(up, hi, math.inf))
+    return alpha, SOLVER_NAME, "optimal" if status == "Solved" else "optimal_inaccurate", elapsed
