@@ -376,11 +376,11 @@ def motor_affine(traj: LoadTrajectory, actuator: ActuatorParams, gear_ratios=Non
         Ratios to evaluate at once instead of the actuator's: every part then has
         shape ``(n, len(gear_ratios))``.
     """
-    if gear_ratios is None:
-        r, col = actuator.gear_ratio, (lambda v: v)
-    else:
-        r, col = np.asarray(gear_ratios, dtype=float)[None, :], (lambda v: v[:, None])
     _check(traj, actuator)
+    if gear_ratios is None:  # one product of the kernels' coefficient rows with the channel block
+        rows = _stacked_rows(actuator) @ traj._block[2:]
+        return MotorAffine(*(Affine(rows[2 * k], rows[2 * k + 1]) for k in range(4)))
+    r, col = np.asarray(gear_ratios, dtype=float)[None, :], (lambda v: v[:, None])
     return _affine_parts(col(traj.velocity_rad_per_s), col(traj.acceleration_rad_per_s2), col(traj.torque_nm),
                          col(traj.torque_rate_nm_per_s), col(traj.torque_accel_nm_per_s2), actuator, r)
 
@@ -395,6 +395,15 @@ def _affine_parts(qd, ddq_l, tau_l, td, ddtau, actuator, r) -> MotorAffine:
     kt, rm = actuator.torque_constant_nm_per_a, actuator.resistance_ohm
     volt = Affine(_eq5(tau.offset, dq.offset, kt, rm), _eq5(tau.slope, dq.slope, kt, rm))
     return MotorAffine(dq, ddq, tau, volt)
+
+
+def _stacked_rows(actuator) -> np.ndarray:
+    """:func:`affine_rows` as one ``(8, 5)`` matrix: offset and slope of each part in turn (cached on the record)."""
+    rows = actuator.__dict__.get("_affine_matrix")
+    if rows is None:
+        rows = np.array([v for part in affine_rows(actuator) for v in part])
+        object.__setattr__(actuator, "_affine_matrix", rows)
+    return rows
 
 
 #: The load channels that eqs. 7, 1 and 5 are linear in, in the order of :func:`affine_rows`.

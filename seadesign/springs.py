@@ -73,7 +73,11 @@ def elongation_matrix(torque_nm, breakpoints_nm) -> np.ndarray:
     breakpoints_nm : array_like
         Increasing segment breakpoints [N·m].
     """
-    tau, b = _torque_array(torque_nm), _breakpoints(breakpoints_nm)
+    return _elongation_matrix(_torque_array(torque_nm), _breakpoints(breakpoints_nm))
+
+
+def _elongation_matrix(tau: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """:func:`elongation_matrix` of validated torques and breakpoints."""
     lo, hi = b[:-1].copy(), b[1:].copy()
     lo[0], hi[-1] = -np.inf, np.inf
     t = tau[:, None]

@@ -14,9 +14,9 @@ with :math:`\tau_m = \tau_0 + \tau_1\alpha` (friction neglected) and
 :class:`~seadesign.design.objectives.Energy` of one design, written with the
 motor-side parts — and every constraint is an interval per column. The
 minimiser of each column comes from
-:func:`~seadesign.design.exact.piecewise_quadratic_argmin_batch`; the kinks
-:math:`z_i = \dot q_{l,i}/\dot\tau_{l,i}` do not depend on the ratio, so they are
-sorted once. Each design is checked against its constraints, as
+:func:`~seadesign.design.exact.argmin_sorted_batch`; the kinks
+:math:`z_i = \dot q_{l,i}/\dot\tau_{l,i}` do not depend on the ratio (their weights scale
+with it), so they are sorted once and searched for every ratio at once. Each design is checked against its constraints, as
 :func:`~seadesign.design.design_spring` checks one.
 """
 
@@ -33,7 +33,7 @@ from ..model import _power, _sign, motor_affine  # the package-internal (uncheck
 from ..parameters import ActuatorParams
 from .constraints import ElongationLimit, VelocityLimit
 from .core import build_constraints
-from .exact import piecewise_quadratic_argmin_batch
+from .exact import argmin_sorted_batch
 from .problem import as_tasks
 from .report import FEASIBILITY_RTOL
 
@@ -162,9 +162,9 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
                    - float(tr.torque_nm @ tr.velocity_rad_per_s) / actuator.gear_efficiency + bm * np.einsum("ik,ik->k", v.offset, v.offset))
         td, qd = tr.torque_rate_nm_per_s, tr.velocity_rad_per_s
         moving = td != 0
-        if c_abs > 0:
+        if c_abs > 0:  # kinks where the motor rests, weights r·f·c_abs|τ̇_l| (eq. 7's slope is -r τ̇_l)
             zs.append(qd[moving] / td[moving])
-            ws.append(f * c_abs * np.abs(v.slope[moving]))
+            ws.append(f * c_abs * np.abs(td[moving]))
             a0 += f * c_abs * np.abs(v.offset[~moving]).sum(axis=0)
         for k, con in enumerate(cons):
             if isinstance(con, ElongationLimit):
@@ -186,11 +186,15 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
     conflicts = [() if feasible[k] else (names[first_empty[k]],) if any_empty[k]
                  else tuple(dict.fromkeys((names[lo_at[k]], names[hi_at[k]]))) for k in range(K)]
     z = np.concatenate(zs) if zs else np.zeros(0)
-    w = np.concatenate(ws, axis=0) if ws else np.zeros((0, K))
-    x = piecewise_quadratic_argmin_batch(a2, a1, z, w, lo, np.maximum(lo, hi))
+    order = np.argsort(z, kind="stable")
+    z, w = z[order], (np.concatenate(ws) if ws else np.zeros(0))[order]
+    cum, cwz = np.concatenate(([0.0], np.cumsum(w))), np.concatenate(([0.0], np.cumsum(w * z)))
+    x = argmin_sorted_batch(a2, a1, z, cum, r, lo, np.maximum(lo, hi))
     x = np.where(feasible, x, np.nan)
     xf = np.where(feasible, x, 0.0)
-    e9 = a2 * xf**2 + a1 * xf + a0 + (np.einsum("ik,ik->k", w, np.abs(xf[None, :] - z[:, None])) if z.size else 0.0)
+    # Σ r w|x - z| from the cumulative sums: the kinks below x count x - z, the others z - x
+    i = np.searchsorted(z, xf)
+    e9 = a2 * xf**2 + a1 * xf + a0 + r * (xf * (2.0 * cum[i] - cum[-1]) - (2.0 * cwz[i] - cwz[-1]))
     e8 = np.zeros(K)
     peaks = {k: np.zeros(K) for k in ("v", "t", "u", "p")}
     viol = np.zeros(K, dtype=bool)

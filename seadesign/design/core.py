@@ -333,7 +333,7 @@ def design_spring(
     table = constraint_table(problem, cons, alpha)
     _check_returned(table, float(np.min(alpha)), float(np.max(alpha)), lower, upper, mname)
     spring = LinearSpring(float(alpha[0])) if breakpoints is None else PiecewiseLinearSpring(breakpoints, alpha)
-    value = getattr(problem, "objective_at_optimum", None)  # the exact linear solver's own evaluation
+    value = getattr(problem, "objective_at_optimum", None)  # the exact solvers' own evaluation
     if value is None:
         vals = [sc.weight * obj.value(sc, sc.at_samples(alpha)) for sc in problem.scenarios]
         value = max(vals) if aggregate == "max" else sum(vals)

@@ -22,7 +22,7 @@ import numpy as np
 
 from .errors import InfeasibleDesignError, SolverError
 
-__all__ = ["piecewise_quadratic_argmin", "argmin_sorted", "piecewise_quadratic_argmin_batch", "linear_terms",
+__all__ = ["piecewise_quadratic_argmin", "argmin_sorted", "argmin_sorted_batch", "linear_terms",
            "feasible_interval", "intersect", "solve_linear", "convex_scalar_min"]
 
 
@@ -226,50 +226,57 @@ def convex_scalar_min(f, lo, hi, kink_scale: float) -> float:
     return best
 
 
-def piecewise_quadratic_argmin_batch(a2, a1, z, w, lo, hi) -> np.ndarray:
-    """:func:`piecewise_quadratic_argmin` for ``K`` problems at once (the columns).
+def argmin_sorted_batch(a2, a1, zs, cum, scale, lo, hi) -> np.ndarray:
+    """:func:`argmin_sorted` for ``K`` problems that share their kinks, with a weight scale per problem.
+
+    Problem ``k`` minimises ``a2[k] α² + a1[k] α + scale[k] Σ_j w_j|α - zs_j|`` on
+    ``[lo[k], hi[k]]`` (e.g. one gear ratio per column: the kinks do not depend on the
+    ratio and the Coulomb weights scale with it). The binary search over the kinks runs
+    for all problems at once: :math:`O(K\\log k)` work, no ``(k, K)`` array.
 
     Parameters
     ----------
     a2, a1 : ndarray, shape (K,)
         Quadratic and linear coefficients.
-    z : ndarray, shape (n,) or (n, K)
-        Kinks [rad/(N·m)]: shared by every column (sorted once) or one set per column.
-    w : ndarray, shape (n, K)
-        Non-negative kink weights.
+    zs : ndarray, shape (k,)
+        Shared kinks in increasing order [rad/(N·m)].
+    cum : ndarray, shape (k + 1,)
+        ``0`` followed by the cumulative sums of the shared non-negative weights.
+    scale : ndarray, shape (K,)
+        Non-negative factor of the weights of each problem [-].
     lo, hi : ndarray, shape (K,)
-        Feasible intervals.
+        Feasible intervals (``hi`` may be inf).
 
     Returns
     -------
     ndarray, shape (K,)
-        The minimisers, with the same tie-break (smallest compliance).
+        The minimisers, with the same tie-break as :func:`argmin_sorted` (smallest compliance).
     """
-    a2, a1 = np.asarray(a2, dtype=float), np.asarray(a1, dtype=float)
-    K = a2.size
-    if z.shape[0] == 0:
-        with np.errstate(divide="ignore", invalid="ignore"):
-            x = np.where(a2 > 0, -a1 / np.where(a2 > 0, 2 * a2, 1.0), np.where(a1 >= 0, -np.inf, np.inf))
-        return np.minimum(np.maximum(x, lo), hi)
-    if z.ndim == 1:
-        order = np.argsort(z, kind="stable")
-        zs, ws = np.broadcast_to(z[order][:, None], w.shape), w[order]
-    else:
-        order = np.argsort(z, axis=0, kind="stable")
-        zs, ws = np.take_along_axis(z, order, axis=0), np.take_along_axis(w, order, axis=0)
-    cum = np.cumsum(ws, axis=0)
-    total = cum[-1]
-    s_after = 2.0 * cum - total  # Σ w sign(α - z) just right of each kink
-    s_before = s_after - 2.0 * ws
-    g = 2.0 * a2 * zs + a1
-    reach = g + s_after >= 0.0
-    found = reach.any(axis=0)
-    j = np.where(found, reach.argmax(axis=0), zs.shape[0])
-    jc = np.minimum(j, zs.shape[0] - 1)
-    cols = np.arange(K)
-    at_kink = found & (g[jc, cols] + s_before[jc, cols] <= 0.0)
-    s_piece = np.where(found, s_before[jc, cols], total)
+    a2, a1, scale = np.asarray(a2, float), np.asarray(a1, float), np.asarray(scale, float)
+    k = zs.shape[0]
     with np.errstate(divide="ignore", invalid="ignore"):
-        stationary = -(a1 + s_piece) / np.where(a2 > 0, 2.0 * a2, 1.0)
-    x = np.where(at_kink, zs[jc, cols], np.where(a2 > 0, stationary, np.where(found, -np.inf, np.inf)))
+        free = np.where(a2 > 0, -a1 / np.where(a2 > 0, 2.0 * a2, 1.0), np.where(a1 >= 0, -np.inf, np.inf))
+    if k == 0:
+        return np.minimum(np.maximum(free, lo), hi)
+    total = float(cum[k])
+    target = 0.5 * (scale * total - a1)
+    a = np.zeros(a2.shape, np.intp)
+    b = np.full(a2.shape, k, np.intp)
+    for _ in range(k.bit_length() + 1):  # first kink where the subgradient's upper end reaches 0 (k: none)
+        open_ = a < b
+        if not open_.any():
+            break
+        mid = (a + b) // 2
+        m_ = np.minimum(mid, k - 1)
+        up = a2 * zs[m_] + scale * cum[m_ + 1] >= target
+        b = np.where(open_ & up, mid, b)
+        a = np.where(open_ & ~up, mid + 1, a)
+    j = a
+    jc = np.minimum(j, k - 1)
+    s_j = scale * (2.0 * cum[j] - total)
+    at_kink = (j < k) & (2.0 * a2 * zs[jc] + a1 + s_j <= 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        stationary = -(a1 + s_j) / np.where(a2 > 0, 2.0 * a2, 1.0)
+    x = np.where(at_kink, zs[jc], np.where(a2 > 0, stationary, np.where(j == k, np.inf, -np.inf)))
+    x = np.where(scale > 0, x, free)  # weightless kinks: the smooth part alone (flat: the smallest compliance)
     return np.minimum(np.maximum(x, lo), hi)

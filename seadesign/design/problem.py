@@ -21,7 +21,7 @@ from .._checks import as_int, as_nonnegative
 from ..energy import EnergyCoefficients, coefficients_from_affine
 from ..model import Affine, MotorAffine, motor_affine
 from ..parameters import ActuatorParams
-from ..springs import elongation_matrix
+from ..springs import _elongation_matrix
 from ..trajectories import LoadTrajectory
 
 __all__ = ["Task", "Scenario", "DesignProblem", "as_tasks", "default_breakpoints"]
@@ -209,7 +209,7 @@ class DesignProblem:
                 rows = np.array([[float(tau.min())], [float(tau.max())]])
             else:
                 seg = np.clip(np.searchsorted(breakpoints, tau, side="right") - 1, 0, segments - 1)
-                rows = elongation_matrix(np.array([tau.min(), tau.max()]), breakpoints)
+                rows = _elongation_matrix(np.array([tau.min(), tau.max()]), breakpoints)
             for s in scales:
                 self.scenarios.append(Scenario(task, act, task.weight / share, s, parts, coef, seg, rows))
 

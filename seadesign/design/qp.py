@@ -77,7 +77,7 @@ def solve_once(problem, objective, constraints, lower, upper):
     from .separable import _box, _elongation, _energy_terms, _Kinks
 
     m = problem.m
-    a2, a1, z, w, seg = _energy_terms(problem, objective)
+    a2, a1, z, w, seg, _ = _energy_terms(problem, objective)
     try:
         lo, hi, _, _ = _box(problem, constraints, lower, upper)
     except InfeasibleDesignError:

@@ -187,9 +187,10 @@ class RmsBound:
 
 # ---------------------------------------------------------------------------- problem data
 def _energy_terms(problem, obj):
-    """``(a2, a1, z, w, seg)``: per-segment coefficients and kinks of the weighted eq. 9."""
+    """``(a2, a1, z, w, seg, a0)``: per-segment coefficients, kinks and the constant of the weighted eq. 9."""
     m = problem.m
     a2, a1 = np.zeros(m), np.zeros(m)
+    a0 = 0.0
     zs, ws, ss = [], [], []
     for sc in problem.scenarios:
         for ow, o in obj.parts:
@@ -199,13 +200,14 @@ def _energy_terms(problem, obj):
             t = o.terms(sc)
             a2 += f * np.bincount(sc.segment, t.q2, m)
             a1 += f * np.bincount(sc.segment, t.q1, m)
+            a0 += f * float(t.q0.sum())
             if t.kink.any():
                 zs.append(t.z[t.kink])
                 ws.append(f * t.w[t.kink])
                 ss.append(sc.segment[t.kink])
     if not zs:
-        return a2, a1, np.zeros(0), np.zeros(0), np.zeros(0, np.intp)
-    return a2, a1, np.concatenate(zs), np.concatenate(ws), np.concatenate(ss)
+        return a2, a1, np.zeros(0), np.zeros(0), np.zeros(0, np.intp), a0
+    return a2, a1, np.concatenate(zs), np.concatenate(ws), np.concatenate(ss), a0
 
 
 def _box(problem, cons, lower, upper):
@@ -295,11 +297,14 @@ def solve(problem, obj, cons, lower, upper):
     InfeasibleDesignError
         No compliances meet the constraints; ``conflicts`` names those in conflict.
     """
-    a2, a1, z, w, seg = _energy_terms(problem, obj)
+    a2, a1, z, w, seg, a0 = _energy_terms(problem, obj)
     lo, hi, lo_names, hi_names = _box(problem, cons, lower, upper)
     elong = next((_elongation(problem, c) for c in cons if isinstance(c, ElongationLimit)), None)
     rms = [q for c in cons if _rms(c) for q in _rms_bounds(problem, c)]
     alpha = solve_arrays(a2, a1, z, w, seg, lo, hi, elong, rms, lo_names=lo_names, hi_names=hi_names)
+    # the objective at the optimum from the same sums (eq. 9 = Σ_s f_s(α_s) + the constant)
+    problem.objective_at_optimum = (float(a2 @ (alpha * alpha) + a1 @ alpha) + a0
+                                    + float(w @ np.abs(alpha[seg] - z)))
     return alpha, "separable"
 
 
@@ -527,6 +532,15 @@ def _elongation_solve(K, A2, A1, lo, hi, el, lo_names):
         sides = [(cv, b - g[s0] * alpha[s0]) for (cv, b), g in zip(sides, (gp, gm))]
     for cv, b in sides:
         alpha[cv.segs] = cv.meet(b)
+    # a compliance far below its free value is a difference of nearly equal terms: the rounding of meet() can
+    # leave a coupling over its bound by more than a few ulps. Take the excess back, least squares on the side
+    for g in (gp, gm):
+        over = float(g @ alpha) - e
+        if over > 0:
+            movable = (g > 0) & (alpha > lo)
+            if movable.any():
+                gs = g[movable]
+                alpha[movable] = np.maximum(alpha[movable] - over * gs / float(gs @ gs), lo[movable])
     return alpha
 
 
@@ -565,14 +579,18 @@ def _shared_compliance(K, A2, A1, lo, hi, s0, gp0, gm0, sides, el, lo_names):
     xa, xb = x[:-1], x[1:]
     q1, q3 = xa + 0.25 * (xb - xa), xa + 0.75 * (xb - xa)
     g1, g3 = grad(q1, True), grad(q3, True)
-    slope = (g3 - g1) / (q3 - q1)
-    ga, gb = g1 - slope * (q1 - xa), g3 + slope * (xb - q3)  # just right of xa, just left of xb
+    with np.errstate(invalid="ignore", over="ignore"):  # a side's multiplier is unbounded where its budget runs out
+        slope = (g3 - g1) / (q3 - q1)
+        ga, gb = g1 - slope * (q1 - xa), g3 + slope * (xb - q3)  # just right of xa, just left of xb
+    ga, gb = np.where(np.isfinite(ga), ga, g1), np.where(np.isfinite(gb), gb, g3)
     reach = gb >= 0
     if not reach.any():
         return float(xmax)  # still decreasing at the largest compliance the elongation bounds allow
     j = int(np.argmax(reach))
     if ga[j] >= 0:
         return float(xa[j])  # the subgradient jumps over zero at this breakpoint (or is zero there)
+    if not np.isfinite(gb[j]):
+        return float(xa[j])
     return float(min(max(xa[j] + (-ga[j]) / (gb[j] - ga[j]) * (xb[j] - xa[j]), xa[j]), xb[j]))
 
 
