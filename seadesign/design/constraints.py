@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -218,7 +219,7 @@ class VelocityLimit(Constraint):
     p: float = math.inf
     part = "velocity"
 
-    @property
+    @cached_property
     def name(self):
         label = {math.inf: "peak", 2.0: "rms"}.get(self.p, f"p{self.p:g}")
         return f"max_velocity_rad_per_s ({label})"

@@ -65,11 +65,20 @@ def argmin_sorted(a2, a1, zs, cum, lo, hi, scale: float = 1.0) -> float:
     scale : float, default 1
         Factor of every weight in ``cum`` [-]; 0 leaves no kink.
     """
+    return _argmin_sorted(a2, a1, zs, cum, lo, hi, scale)[0]
+
+
+def _argmin_sorted(a2, a1, zs, cum, lo, hi, scale):
+    """:func:`argmin_sorted` and the number of kinks below the minimiser (None where it was clipped)."""
     k = zs.shape[0]
     if k and scale > 0:
         total = float(cum[k])
         # first kink where the subgradient's upper end reaches 0 (k: none)
-        j = int(np.searchsorted(a2 * zs + scale * cum[1:], 0.5 * (scale * total - a1), side="left"))
+        q, t = a2 / scale, a1 / scale
+        if math.isfinite(q) and math.isfinite(t):  # (a2/s) z_j + W_{j+1}: one operation fewer, same order
+            j = int(np.searchsorted(q * zs + cum[1:], 0.5 * (total - t), side="left"))
+        else:  # a weight scale so small that a2/s overflows
+            j = int(np.searchsorted(a2 * zs + scale * cum[1:], 0.5 * (scale * total - a1), side="left"))
         s_j = scale * (2.0 * float(cum[j]) - total)  # Σ w sign(α - z) on the piece left of kink j
         if j < k and 2.0 * a2 * float(zs[j]) + a1 + s_j <= 0.0:
             x = float(zs[j])  # 0 is inside the subgradient at this kink
@@ -79,12 +88,13 @@ def argmin_sorted(a2, a1, zs, cum, lo, hi, scale: float = 1.0) -> float:
             x = math.inf  # a2 = 0 and the slope right of the last kink is still negative: decreasing
         else:
             x = -math.inf  # a2 = 0, j = 0 and the slope left of the first kink is positive: increasing
-        return min(max(x, lo), hi)
+        clipped = min(max(x, lo), hi)
+        return clipped, (j if clipped == x else None)
     if a2 > 0:
-        return min(max(-a1 / (2 * a2), lo), hi)
+        return min(max(-a1 / (2 * a2), lo), hi), None
     if a1 >= 0:
-        return lo  # increasing, or flat: the smallest feasible compliance (documented tie-break)
-    return hi
+        return lo, None  # increasing, or flat: the smallest feasible compliance (documented tie-break)
+    return hi, None
 
 
 def linear_terms(problem, objective):

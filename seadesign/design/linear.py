@@ -36,7 +36,7 @@ import numpy as np
 from ..energy import _coulomb_weights, eq9_quadratic_sums
 from ..model import affine_rows
 from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLimit, interval_affine
-from .exact import argmin_sorted, intersect
+from .exact import _argmin_sorted, intersect
 from .objectives import Energy
 
 __all__ = ["solve", "trajectory_sums"]
@@ -218,16 +218,17 @@ def solve(traj, actuator, objective, constraints, lower, upper):
         OP = A.stacked(tuple(kind for _, kind in peak)) @ S.X  # (2k, n): offsets, then slopes
         O, P = OP[:k], OP[k:]
     # the minimiser on the compliance bounds alone; if it meets every limit it is the optimum
-    x = argmin_sorted(a2, a1, S.zs, S.cum_abs_td, lower, math.inf if upper is None else upper, scale=c)
+    x, i = _argmin_sorted(a2, a1, S.zs, S.cum_abs_td, lower, math.inf if upper is None else upper, c)
     at = np.abs(O + P * x).max(axis=1).tolist() if k else []
     if any(v > con.bound for v, (con, _) in zip(at, peak)) or any(
             kind is None and abs(x) * S.tau_peak > con.bound for con, kind in zip(constraints, kinds)):
         lo, hi = _feasible(constraints, kinds, O, P, S.tau_peak, lower, upper)
-        x = argmin_sorted(a2, a1, S.zs, S.cum_abs_td, lo, hi, scale=c)
+        x, i = _argmin_sorted(a2, a1, S.zs, S.cum_abs_td, lo, hi, c)
         at = np.abs(O + P * x).max(axis=1).tolist() if k else []
     value = a2 * x * x + a1 * x + a0
     if c > 0:  # Σ_i |q̇_l,i - τ̇_l,i x| = Σ |τ̇_l,i||x - z_i| (moving samples) + Σ |q̇_l,i| (still ones)
-        i = int(np.searchsorted(S.zs, x))
+        if i is None:  # the minimiser was clipped to a bound: count the kinks below it
+            i = int(np.searchsorted(S.zs, x))
         below, below_z = float(S.cum_abs_td[i]), float(S.cum_abs_tdz[i])
         value += c * (x * (2.0 * below - float(S.cum_abs_td[-1])) - (2.0 * below_z - float(S.cum_abs_tdz[-1])))
     flat = not S.moving and not np.any(A.slopes[1] @ S.X)  # no torque rate and no γ1: nothing depends on α
