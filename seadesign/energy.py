@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._checks import MAX_MAGNITUDE, as_array, as_bool, as_float, as_positive, same_length
-from .model import (_check, _real, compliance_samples, coulomb_level_nm, electrical_power_w, electrical_power_w_kernel, eq1_torque_nm,
+from .model import (_check, _coulomb_level, _real, compliance_samples, coulomb_level_nm, electrical_power_w, electrical_power_w_kernel, eq1_torque_nm,
                     eq7_motor_velocity, motor_acceleration, motor_affine, motor_velocity_rad_per_s,
                     standstill_threshold_rad_per_s, velocity_sign)
 from .parameters import ActuatorParams
@@ -120,7 +120,7 @@ def coefficients_from_affine(traj: LoadTrajectory, actuator: ActuatorParams, par
     parts : MotorAffine
         :func:`seadesign.model.motor_affine` of ``traj`` and ``actuator``.
     """
-    mu = coulomb_level_nm(traj.torque_nm, actuator)  # μ_t, or μ_t + c_l|τ_l|/r per sample
+    mu = _coulomb_level(traj.torque_nm, actuator, actuator.gear_ratio)  # μ_t, or μ_t + c_l|τ_l|/r per sample
     km2 = actuator.motor_constant_nm_per_sqrt_w**2
     abs_weight, heat = _coulomb_weights(mu, actuator, km2)
     # built from a validated trajectory and actuator: the field checks of the public constructor are skipped

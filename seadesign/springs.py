@@ -194,6 +194,22 @@ class PiecewiseLinearSpring:
         object.__setattr__(self, "breakpoints_nm", b)
         object.__setattr__(self, "compliances_rad_per_nm", a)
 
+    @classmethod
+    def _trusted(cls, breakpoints_nm: np.ndarray, compliances_rad_per_nm: np.ndarray) -> "PiecewiseLinearSpring":
+        """From validated breakpoints and a solver's compliances (finite, non-negative: checked here)."""
+        a = np.array(compliances_rad_per_nm, dtype=float)
+        if a.shape != (breakpoints_nm.size - 1,) or not np.all(np.isfinite(a)) or np.any(a < 0):
+            return cls(breakpoints_nm, compliances_rad_per_nm)  # the full checks, and their error
+        a.flags.writeable = False
+        b = breakpoints_nm
+        if b.flags.writeable:
+            b = b.copy()
+            b.flags.writeable = False
+        obj = object.__new__(cls)
+        object.__setattr__(obj, "breakpoints_nm", b)
+        object.__setattr__(obj, "compliances_rad_per_nm", a)
+        return obj
+
     @property
     def n_segments(self) -> int:
         """Number of segments :math:`m`."""

@@ -332,7 +332,7 @@ def design_spring(
 
     table = constraint_table(problem, cons, alpha)
     _check_returned(table, float(np.min(alpha)), float(np.max(alpha)), lower, upper, mname)
-    spring = LinearSpring(float(alpha[0])) if breakpoints is None else PiecewiseLinearSpring(breakpoints, alpha)
+    spring = LinearSpring(float(alpha[0])) if breakpoints is None else PiecewiseLinearSpring._trusted(breakpoints, alpha)
     value = getattr(problem, "objective_at_optimum", None)  # the exact solvers' own evaluation
     if value is None:
         vals = [sc.weight * obj.value(sc, sc.at_samples(alpha)) for sc in problem.scenarios]

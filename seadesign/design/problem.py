@@ -208,7 +208,7 @@ class DesignProblem:
                 seg = None
                 rows = np.array([[float(tau.min())], [float(tau.max())]])
             else:
-                seg = np.clip(np.searchsorted(breakpoints, tau, side="right") - 1, 0, segments - 1)
+                seg = np.searchsorted(breakpoints[1:-1], tau, side="right")  # 0 … m-1: the outer segments extend
                 rows = _elongation_matrix(np.array([tau.min(), tau.max()]), breakpoints)
             for s in scales:
                 self.scenarios.append(Scenario(task, act, task.weight / share, s, parts, coef, seg, rows))

@@ -202,12 +202,29 @@ def _energy_terms(problem, obj):
             a1 += f * np.bincount(sc.segment, t.q1, m)
             a0 += f * float(t.q0.sum())
             if t.kink.any():
-                zs.append(t.z[t.kink])
-                ws.append(f * t.w[t.kink])
-                ss.append(sc.segment[t.kink])
+                # in increasing z when one scenario at scale 1 holds them: the trajectory's kinks, sorted once
+                idx = _z_order(sc) if len(problem.scenarios) == 1 and sc.scale == 1.0 else np.flatnonzero(t.kink)
+                idx = idx[t.kink[idx]]
+                zs.append(t.z[idx])
+                ws.append(f * t.w[idx])
+                ss.append(sc.segment[idx])
     if not zs:
         return a2, a1, np.zeros(0), np.zeros(0), np.zeros(0, np.intp), a0
+    if len(zs) == 1:
+        return a2, a1, zs[0], ws[0], ss[0], a0
     return a2, a1, np.concatenate(zs), np.concatenate(ws), np.concatenate(ss), a0
+
+
+def _z_order(sc):
+    r"""Indices of the scenario's samples with a torque rate, in increasing :math:`\dot q_l/\dot\tau_l` (cached)."""
+    from .linear import trajectory_sums
+
+    return trajectory_sums(sc.traj).z_order
+
+
+def _kinks_sorted(problem) -> bool:
+    """Whether :func:`_energy_terms` returns the kinks in increasing z."""
+    return len(problem.scenarios) == 1 and problem.scenarios[0].scale == 1.0
 
 
 def _box(problem, cons, lower, upper):
@@ -301,7 +318,8 @@ def solve(problem, obj, cons, lower, upper):
     lo, hi, lo_names, hi_names = _box(problem, cons, lower, upper)
     elong = next((_elongation(problem, c) for c in cons if isinstance(c, ElongationLimit)), None)
     rms = [q for c in cons if _rms(c) for q in _rms_bounds(problem, c)]
-    alpha = solve_arrays(a2, a1, z, w, seg, lo, hi, elong, rms, lo_names=lo_names, hi_names=hi_names)
+    alpha = solve_arrays(a2, a1, z, w, seg, lo, hi, elong, rms, lo_names=lo_names, hi_names=hi_names,
+                         z_sorted=_kinks_sorted(problem))
     # the objective at the optimum from the same sums (eq. 9 = Σ_s f_s(α_s) + the constant)
     problem.objective_at_optimum = (float(a2 @ (alpha * alpha) + a1 @ alpha) + a0
                                     + float(w @ np.abs(alpha[seg] - z)))
@@ -312,8 +330,8 @@ def solve(problem, obj, cons, lower, upper):
 class _Kinks:
     """Kinks sorted by (segment, z), with per-segment cumulative weights."""
 
-    def __init__(self, z, w, seg, m):
-        order = np.argsort(z)
+    def __init__(self, z, w, seg, m, z_sorted: bool = False):
+        order = np.arange(z.size) if z_sorted else np.argsort(z)
         small = np.int16 if m < 2**15 else np.intp  # a stable radix sort for 16-bit keys
         order = order[np.argsort(seg[order].astype(small), kind="stable")]  # exact (segment, z) order
         self.m = m
@@ -643,7 +661,7 @@ def _rms_search(solve_mu, rms, k, mu, scale):
 
 
 def solve_arrays(a2, a1, z, w, seg, lo, hi, elongation: Elongation | None = None, rms=(), *, lo_names=None,
-                 hi_names=None) -> np.ndarray:
+                 hi_names=None, z_sorted: bool = False) -> np.ndarray:
     r"""Exact smallest minimiser of :math:`\sum_s f_s(\alpha_s)` on a box with elongation and RMS couplings.
 
     :math:`f_s(\alpha) = a_{2s}\alpha^2 + a_{1s}\alpha + \sum_{k: seg_k = s} w_k|\alpha - z_k|`.
@@ -662,6 +680,8 @@ def solve_arrays(a2, a1, z, w, seg, lo, hi, elongation: Elongation | None = None
         Separable convex couplings.
     lo_names, hi_names : array_like of str, shape (m,), optional
         The constraint that sets each box end (for the conflicts of an infeasible problem).
+    z_sorted : bool, default False
+        The kinks ``z`` are already in increasing order (only the stable sort by segment remains).
 
     Returns
     -------
@@ -687,7 +707,7 @@ def solve_arrays(a2, a1, z, w, seg, lo, hi, elongation: Elongation | None = None
         pair = list(dict.fromkeys([str(lo_names[s]), str(hi_names[s])]))
         raise InfeasibleDesignError(f"segment {s} has no feasible compliance: in conflict: {', '.join(pair)}", pair)
     hi = np.maximum(hi, lo)
-    K = _Kinks(np.asarray(z, dtype=float), np.asarray(w, dtype=float), np.asarray(seg, dtype=np.intp), m)
+    K = _Kinks(np.asarray(z, dtype=float), np.asarray(w, dtype=float), np.asarray(seg, dtype=np.intp), m, z_sorted)
     unbounded = ~np.isfinite(hi) & (a2 == 0) & (a1 + K.W < 0)
     for q in rms:
         unbounded &= q.p2 == 0
