@@ -86,17 +86,23 @@ def main(argv=None) -> int:
     otr = as_old(old, tr)
     nl = dict(segments=50, max_velocity_rad_per_s=act.max_velocity_rad_per_s, max_elongation_rad=math.radians(15))
     t_old = median_time(lambda: old_design.design_spring(otr, oact, **nl), 3)
-    for method, target in (("exact", 1e-3), ("cvxpy", 10e-3)):
-        try:
-            t_new = median_time(lambda: design_spring(tr, act, method=method, **nl), 3)
-        except ValueError as exc:
-            print(f"nonlinear {method}: {exc}")
-            continue
-        row(f"nonlinear m=50, n=3000, {method}", t_old, t_new, target)
+    reps_nl = 5 if args.quick else 30
+    values = {}
+    for label, kw, target in (("exact", dict(method="exact"), 1e-3),
+                              ("cvxpy path (direct QP)", dict(method="cvxpy"), 10e-3),
+                              ("cvxpy program", dict(method="cvxpy", solver="CLARABEL"), math.nan)):
+        values[label] = design_spring(tr, act, **kw, **nl).objective_value
+        t_new = median_time(lambda: design_spring(tr, act, **kw, **nl), reps_nl if label != "cvxpy program" else 3)
+        row(f"nonlinear m=50, n=3000, {label}", t_old, t_new, target)
+    agree = abs(values["cvxpy path (direct QP)"] - values["cvxpy program"]) / abs(values["cvxpy program"])
     print(f"{'workload':50s} {'old [ms]':>10s} {'new [ms]':>10s} {'old/new':>8s} {'target [ms]':>11s} {'new/target':>10s}")
     for name, a, b, tgt in rows:
-        print(f"{name:50s} {1e3 * a:10.3f} {1e3 * b:10.3f} {a / b:8.1f} {1e3 * tgt:11.3f} {b / tgt:10.2f}")
+        shown = f"{1e3 * tgt:11.3f} {b / tgt:10.2f}" if math.isfinite(tgt) else f"{'-':>11s} {'-':>10s}"
+        print(f"{name:50s} {1e3 * a:10.3f} {1e3 * b:10.3f} {a / b:8.1f} {shown}")
     print(f"batch throughput (gear sweep): {ratios.size / rows[4][2]:,.0f} linear designs per second (target >= 20,000)")
+    print(f"direct QP against the plain CVXPY program: relative objective difference {agree:.1e} (target <= 1e-6); "
+          f"exact against the CVXPY program: "
+          f"{abs(values['exact'] - values['cvxpy program']) / abs(values['cvxpy program']):.1e}")
     if not args.quick:
         big = periodic_task(10**6, harmonics=3)
         lim = {k: v for k, v in limits(act).items() if k != "max_elongation_rad"}

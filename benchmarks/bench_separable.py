@@ -5,8 +5,10 @@
 For m = 5, 20, 50, 200 segments and n = 300, 3 000, 30 000 samples:
 ``design_spring(traj, act, segments=m, max_velocity_rad_per_s=True, max_elongation_rad=e)`` with
 ``e`` at 60 % of the smaller side of the unconstrained optimum's elongation (both sides active,
-coupled through the segment that straddles zero), ``method="exact"`` against ``method="cvxpy"``
-(Clarabel), with the linear spring (``segments=1``, same limits) for scale. Times are medians of
+coupled through the segment that straddles zero): ``method="exact"``, the CVXPY path's direct QP
+(``method="cvxpy"``: Clarabel on the sparse QP) and the plain CVXPY program
+(``method="cvxpy", solver="CLARABEL"``), with the linear spring (``segments=1``, same limits) for
+scale. Times are medians of
 repeats of the whole call (problem set-up, solve, constraint check; the report is lazy); compare
 the ratios, the machine is shared. The last line is the largest relative objective disagreement.
 """
@@ -50,9 +52,9 @@ def main(argv=None):
     act = sd.ActuatorParams.table_i()
     ms = (5, 50) if args.quick else (5, 20, 50, 200)
     ns = (300, 3000) if args.quick else (300, 3000, 30000)
-    print(f"{'m':>4} {'n':>6} {'exact [ms]':>11} {'linear [ms]':>12} {'cvxpy [ms]':>11} {'cvxpy/exact':>12} "
-          f"{'exact/linear':>13} {'rel. objective diff':>20}")
-    rows, worst = [], 0.0
+    print(f"{'m':>4} {'n':>6} {'exact [ms]':>11} {'linear [ms]':>12} {'QP [ms]':>8} {'cvxpy [ms]':>11} "
+          f"{'cvxpy/exact':>12} {'exact/linear':>13} {'exact diff':>12} {'QP diff':>12}")
+    rows, worst, worst_qp = [], 0.0, 0.0
     for n in ns:
         tr = trajectory(n)
         tmin, tmax = float(tr.torque_nm.min()), float(tr.torque_nm.max())
@@ -63,15 +65,18 @@ def main(argv=None):
             rep = 5 if args.quick else (50 if n <= 3000 else 10)
             t_ex, ex = timed(lambda: design_spring(tr, act, segments=m, **kw), rep)
             t_lin, _ = timed(lambda: design_spring(tr, act, **kw), rep)
-            t_cv, cv = timed(lambda: design_spring(tr, act, segments=m, method="cvxpy", **kw),
+            t_qp, qp = timed(lambda: design_spring(tr, act, segments=m, method="cvxpy", **kw), rep)
+            t_cv, cv = timed(lambda: design_spring(tr, act, segments=m, method="cvxpy", solver="CLARABEL", **kw),
                              1 if n > 3000 or args.quick else 3)
             assert ex.method == "exact" and len(ex.active_constraints) >= 1
             diff = (ex.objective_value - cv.objective_value) / abs(cv.objective_value)
-            worst = max(worst, abs(diff))
-            rows.append((m, n, t_ex, t_lin, t_cv))
-            print(f"{m:>4} {n:>6} {1e3 * t_ex:>11.3f} {1e3 * t_lin:>12.3f} {1e3 * t_cv:>11.1f} {t_cv / t_ex:>12.0f} "
-                  f"{t_ex / t_lin:>13.2f} {diff:>20.2e}", flush=True)
-    print(f"largest |objective(exact) - objective(cvxpy)| / |objective(cvxpy)| = {worst:.2e}")
+            diff_qp = (qp.objective_value - cv.objective_value) / abs(cv.objective_value)
+            worst, worst_qp = max(worst, abs(diff)), max(worst_qp, abs(diff_qp))
+            rows.append((m, n, t_ex, t_lin, t_qp, t_cv))
+            print(f"{m:>4} {n:>6} {1e3 * t_ex:>11.3f} {1e3 * t_lin:>12.3f} {1e3 * t_qp:>8.2f} {1e3 * t_cv:>11.1f} "
+                  f"{t_cv / t_ex:>12.0f} {t_ex / t_lin:>13.2f} {diff:>12.2e} {diff_qp:>12.2e}", flush=True)
+    print(f"largest |objective - objective(CVXPY program)| / |objective(CVXPY program)|: exact {worst:.2e}, "
+          f"direct QP {worst_qp:.2e}")
     return rows
 
 

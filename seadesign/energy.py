@@ -262,7 +262,12 @@ def energy_exact(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> floa
     0.0356
     """
     _check(traj, actuator)
-    return float(traj.dt_s * np.sum(electrical_power_w(traj, actuator, spring, friction=True)))
+    return _eq8(electrical_power_w(traj, actuator, spring, friction=True), traj.dt_s)
+
+
+def _eq8(power_w, dt_s, regenerate: bool = True) -> float:
+    r"""Eq. 8 by the Euler rule over the samples [J]; ``regenerate=False``: :math:`\int\max(i_m v_s, 0)dt`."""
+    return float(dt_s * np.sum(power_w if regenerate else np.maximum(power_w, 0.0)))
 
 
 def energy_no_regen(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> float:
@@ -287,7 +292,7 @@ def energy_no_regen(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> f
     maximum of a non-convex integrand); reported, not optimised.
     """
     _check(traj, actuator)
-    return float(traj.dt_s * np.sum(np.maximum(electrical_power_w(traj, actuator, spring, friction=True), 0.0)))
+    return _eq8(electrical_power_w(traj, actuator, spring, friction=True), traj.dt_s, regenerate=False)
 
 
 def energy_convex(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> float:

@@ -9,6 +9,8 @@ stored outputs are stable) and its numbers in the prose are
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -179,4 +181,8 @@ def glue_numbers(**values):
     for name, v in values.items():
         if isinstance(v, (np.floating, np.integer)):
             v = v.item()
+        if isinstance(v, float) and math.isfinite(v):
+            # 12 significant digits: the prose shows at most a few, and nbval compares the stored record
+            # exactly, so a last-digit rounding change of the computation must not fail the notebook
+            v = float(f"{v:.12g}")
         glue(name, v, display=False)

@@ -14,7 +14,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ..energy import energy_convex, energy_exact, energy_no_regen
+from ..energy import _eq8, energy_convex
 from ..model import _eq5, _motor_state, _power, elongation_rad
 from ..springs import LinearSpring
 
@@ -124,19 +124,20 @@ class SpringDesign:
         rows = []
         for t in self._tasks:
             tr, act = t.trajectory, t.actuator or self._actuator
-            v, tau = _motor_state(tr, act, self.spring, True)  # eqs. 7 and 1 once for the peaks below
+            v, tau = _motor_state(tr, act, self.spring, True)  # eqs. 7 and 1 once for everything below
+            power = _power(tau, v, act.motor_constant_nm_per_sqrt_w ** 2)  # the integrand of eq. 8
             rows.append({
                 "task": t.name or tr.label,
                 "weight": t.weight,
                 "energy_convex_j": energy_convex(tr, act, self.spring),
-                "energy_exact_j": energy_exact(tr, act, self.spring),
-                "energy_no_regen_j": energy_no_regen(tr, act, self.spring),
+                "energy_exact_j": _eq8(power, tr.dt_s),  # energy_exact and energy_no_regen, from the same trace
+                "energy_no_regen_j": _eq8(power, tr.dt_s, regenerate=False),
                 "peak_velocity_rad_per_s": float(np.max(np.abs(v))),
                 "rms_velocity_rad_per_s": float(np.sqrt(np.mean(v**2))),
                 "peak_elongation_rad": float(np.max(np.abs(elongation_rad(tr, self.spring)))),
                 "peak_torque_nm": float(np.max(np.abs(tau))),
                 "peak_voltage_v": float(np.max(np.abs(_eq5(tau, v, act.torque_constant_nm_per_a, act.resistance_ohm)))),
-                "peak_power_w": float(np.max(_power(tau, v, act.motor_constant_nm_per_sqrt_w ** 2))),
+                "peak_power_w": float(np.max(power)),
             })
         return rows
 
