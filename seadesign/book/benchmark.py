@@ -110,7 +110,7 @@ def run(quick: bool = False) -> pd.DataFrame:
     reps = 20 if quick else 200
     rows = []
 
-    def add(name, seconds, target_s):
+    def add(name, seconds, target_s):  # target NaN: shown for scale, no goal
         rows.append({"workload": name, "time_ms": 1e3 * seconds, "target_ms": 1e3 * target_s,
                      "time / target": seconds / target_s})
 
@@ -126,14 +126,19 @@ def run(quick: bool = False) -> pd.DataFrame:
     add("gear sweep, 2 000 ratios, n = 300 gait cycle", t_sweep, 0.1)
     rows[-1]["designs per s"] = ratios.size / t_sweep
     tr = periodic_task(3000)
-    for method, target in (("exact", 1e-3), ("cvxpy", 10e-3)):
-        try:
-            t = median_time(lambda: design_spring(tr, act, segments=50, method=method,
-                                                  max_velocity_rad_per_s=act.max_velocity_rad_per_s), 2 if quick else 5)
-        except ValueError:  # the exact nonlinear solver is not available for this problem
-            continue
-        add(f"nonlinear spring, m = 50, n = 3 000: {method}", t, target)
+    nl = dict(segments=50, max_velocity_rad_per_s=act.max_velocity_rad_per_s, max_elongation_rad=math.radians(15))
+    values = {}
+    for label, kw, target in (("exact decomposition", dict(method="exact"), 1e-3),
+                              ("CVXPY path (sparse QP, Clarabel)", dict(method="cvxpy"), 10e-3),
+                              ("plain CVXPY program", dict(method="cvxpy", solver="CLARABEL"), math.nan)):
+        values[label] = design_spring(tr, act, **kw, **nl).objective_value
+        slow = "solver" in kw  # the plain CVXPY program: fewer repeats
+        t = median_time(lambda: design_spring(tr, act, **kw, **nl), (2 if quick else 5) if slow else (10 if quick else 30))
+        add(f"nonlinear spring, m = 50, n = 3 000: {label}", t, target)
     out = pd.DataFrame(rows)
+    ref = values["plain CVXPY program"]
+    out.attrs["qp_vs_cvxpy_rel"] = abs(values["CVXPY path (sparse QP, Clarabel)"] - ref) / abs(ref)
+    out.attrs["exact_vs_cvxpy_rel"] = abs(values["exact decomposition"] - ref) / abs(ref)
     if not quick:
         big = periodic_task(10**6, harmonics=3)
         tracemalloc.start()
