@@ -15,7 +15,7 @@ import pytest
 from hypothesis import example, HealthCheck, given, settings, strategies as st
 
 import seadesign as sd
-from seadesign.design import InfeasibleDesignError, design_spring, separable
+from seadesign.design import InfeasibleDesignError, constraint_values, design_spring, separable
 from seadesign.energy import energy_coefficients, eq9_per_sample
 from seadesign.model import motor_affine
 from seadesign.springs import elongation_matrix, segment_matrix
@@ -369,3 +369,35 @@ def test_report_worst_disagreement(capsys):
               f"{WORST['qp']:.3g} over {WORST['qp_examples']} designs")
     if WORST["examples"] >= 20:  # the certificate runs on most designs
         assert WORST["compliance_checked"] >= WORST["examples"] // 2
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**32 - 1), m=st.integers(2, 6), frac=st.floats(0.3, 0.95), kind=st.sampled_from(
+    ["max_current_a", "max_rms_current_a", "both"]), e=st.one_of(st.none(), st.floats(0.02, 0.1)))
+def test_current_limits_take_the_exact_path(seed, m, frac, kind, e):
+    """The drive limits of the actuator co-selection (peak and RMS current, friction neglected) split too."""
+    rng = np.random.default_rng(seed)
+    trajs = _tasks(rng, 1, 150)
+    b = _breakpoints(rng, [t.torque_nm for t in trajs], m, False)
+    free = design_spring(trajs, ACT, segments=m, breakpoints_nm=b, max_elongation_rad=e)
+    vals = constraint_values(free.spring, trajs, ACT, max_current_a=1e9, max_rms_current_a=1e9)
+    lim = {}
+    if kind in ("max_current_a", "both"):
+        lim["max_current_a"] = frac * vals["max_current_a"][0]
+    if kind in ("max_rms_current_a", "both"):
+        lim["max_rms_current_a"] = (0.5 + 0.5 * frac) * vals["max_rms_current_a"][0]
+    try:
+        ex = design_spring(trajs, ACT, segments=m, breakpoints_nm=b, max_elongation_rad=e, **lim)
+    except InfeasibleDesignError:
+        with pytest.raises(InfeasibleDesignError):
+            design_spring(trajs, ACT, segments=m, breakpoints_nm=b, max_elongation_rad=e, method="cvxpy",
+                          solver="CLARABEL", **lim)
+        return
+    assert ex.solver == "separable"
+    assert all(v <= bound * (1 + 1e-12) for v, bound in ex.constraints.values()), ex.constraints
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        cv = design_spring(trajs, ACT, segments=m, breakpoints_nm=b, max_elongation_rad=e, method="cvxpy",
+                           solver="CLARABEL", **lim)
+    assert ex.objective_value <= cv.objective_value + 1e-7 * abs(cv.objective_value)
+    assert ex.objective_value == pytest.approx(cv.objective_value, rel=1e-6)

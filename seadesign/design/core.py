@@ -229,7 +229,8 @@ def design_spring(
         (:mod:`~seadesign.design.exact`) or, for ``segments > 1``, the
         decomposition solver (:mod:`~seadesign.design.separable`), which covers
         energy objectives with ``aggregate="sum"`` and every constraint but the
-        power bound and non-peak velocity norms; ``"cvxpy"``: the CVXPY program
+        power bound, the voltage bound with inductance and velocity norms other
+        than the peak and the RMS; ``"cvxpy"``: the CVXPY program
         (:mod:`~seadesign.design.convex`); ``"auto"``: exact where it applies.
     solver : str, optional
         CVXPY solver name for ``method="cvxpy"``. By default a nonlinear spring whose program is a

@@ -11,8 +11,9 @@ Coverage
 --------
 Energy objectives (eq. 9, with or without Coulomb friction, weighted sums of them) over one or
 several tasks and tolerance scales combined by ``aggregate="sum"``, with any of: peak motor
-velocity, motor torque and supply voltage bounds (per-sample limits), the peak-elongation bound,
-and RMS motor-velocity bounds. These stay on the CVXPY path (:mod:`~seadesign.design.convex`):
+velocity, motor torque, peak current and supply voltage bounds (per-sample limits), the
+peak-elongation bound, and RMS motor-velocity and RMS current bounds (the drive limits of
+:mod:`~seadesign.design.drive_limits`, friction neglected as there). These stay on the CVXPY path (:mod:`~seadesign.design.convex`):
 the peak-power bound, velocity bounds with other p-norms, ``aggregate="max"`` (the worst case)
 and velocity-norm objectives.
 
@@ -44,7 +45,7 @@ grow entry by entry with :math:`|\tau|` on each side. So the bound at every samp
 and scale is implied by two linear constraints :math:`g^+\cdot\alpha \le e` and
 :math:`g^-\cdot\alpha \le e` at the largest and the smallest torque (largest scale), with
 :math:`g^\pm \ge 0`. Their supports share at most the one segment that straddles zero (none
-when zero is a breakpoint). An RMS velocity bound of one scenario is
+when zero is a breakpoint). An RMS velocity (or current) bound of one scenario is
 :math:`\sum_s(p_{2s}\alpha_s^2 + p_{1s}\alpha_s) + p_0 \le nV^2`, :math:`p_{2s} \ge 0`.
 
 **How the multipliers are found.** The problem is convex with linear (elongation) and convex
@@ -99,6 +100,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLimit
+from .drive_limits import CurrentLimit, RmsCurrentLimit, current_parts
 from .errors import InfeasibleDesignError, SolverError
 
 __all__ = ["applies", "solve", "solve_arrays", "Elongation", "RmsBound"]
@@ -110,11 +112,17 @@ _TIGHT = 1e-12
 
 
 def _per_sample(con) -> bool:
-    return isinstance(con, (TorqueLimit, VoltageLimit)) or (isinstance(con, VelocityLimit) and con.p == math.inf)
+    return (type(con) in (TorqueLimit, VoltageLimit, CurrentLimit)
+            or (type(con) is VelocityLimit and con.p == math.inf))
 
 
 def _rms(con) -> bool:
-    return isinstance(con, VelocityLimit) and con.p == 2.0
+    return (type(con) is VelocityLimit and con.p == 2.0) or type(con) is RmsCurrentLimit
+
+
+def _rms_part(con, sc):
+    """The per-sample quantity whose RMS ``con`` bounds: motor velocity (eq. 7) or current (eq. 1 / k_t)."""
+    return current_parts(sc) if type(con) is RmsCurrentLimit else sc.parts.velocity
 
 
 def applies(problem, obj, cons) -> bool:
@@ -280,7 +288,7 @@ def _rms_bounds(problem, con):
     m = problem.m
     out = []
     for sc in problem.scenarios:
-        v = sc.parts.velocity
+        v = _rms_part(con, sc)
         out.append(RmsBound(np.bincount(sc.segment, v.slope * v.slope, m), np.bincount(sc.segment, 2 * v.slope * v.offset, m),
                             float(v.offset @ v.offset), v.offset.size * con.bound**2, con.name))
     return out
