@@ -144,7 +144,7 @@ def _coulomb_weights(mu, actuator: ActuatorParams, km2: float):
     return mu * r + 2.0 * bm * mu * r / km2, mu**2 / km2
 
 
-def eq9_quadratic_sums(dot, gamma1, gamma2, load_velocity, torque_rate, load_power_sum_w: float, dt_s: float,
+def eq9_quadratic_sums(dot, gamma1, gamma2, load_velocity, torque_rate, load_power_sum_w, dt_s: float,
                        km2: float, viscous_weight: float):
     r"""The smooth part of eq. 9 for one compliance :math:`\alpha`: :math:`a_2\alpha^2 + a_1\alpha + a_0` [J].
 
@@ -157,12 +157,13 @@ def eq9_quadratic_sums(dot, gamma1, gamma2, load_velocity, torque_rate, load_pow
     Parameters
     ----------
     dot : callable
-        Inner product over the samples, ``dot(u, v)`` [product of the units].
+        Inner product over the samples, ``dot(u, v)`` [product of the units]; it may return one
+        sum per group of samples (e.g. per spring segment), and then so do the results.
     gamma1, gamma2, load_velocity, torque_rate : ndarray
         :math:`\gamma_1` [N·m²/rad], :math:`\gamma_2` [N·m], :math:`\dot q_l` [rad/s] and
         :math:`\dot\tau_l` [N·m/s], in the form ``dot`` takes.
-    load_power_sum_w : float
-        :math:`\sum_i\tau_{l,i}\dot q_{l,i}/\eta` [W].
+    load_power_sum_w : float or ndarray
+        :math:`\sum_i\tau_{l,i}\dot q_{l,i}/\eta` [W] (one per group when ``dot`` groups).
     dt_s : float
         Sample period [s].
     km2 : float
@@ -172,13 +173,13 @@ def eq9_quadratic_sums(dot, gamma1, gamma2, load_velocity, torque_rate, load_pow
 
     Returns
     -------
-    tuple of float
-        ``(a2, a1, a0)`` [J·(N·m/rad)², J·N·m/rad, J].
+    tuple
+        ``(a2, a1, a0)`` [J·(N·m/rad)², J·N·m/rad, J], floats or one per group.
     """
     a2 = dt_s * (dot(gamma1, gamma1) / km2 + viscous_weight * dot(torque_rate, torque_rate))
     a1 = dt_s * (2.0 * dot(gamma1, gamma2) / km2 - 2.0 * viscous_weight * dot(load_velocity, torque_rate))
     a0 = dt_s * (dot(gamma2, gamma2) / km2 - load_power_sum_w + viscous_weight * dot(load_velocity, load_velocity))
-    return float(a2), float(a1), float(a0)
+    return a2, a1, a0
 
 
 def eq9_per_sample(coef: EnergyCoefficients, alpha, coulomb: bool = True) -> np.ndarray:

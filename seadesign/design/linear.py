@@ -48,8 +48,8 @@ _QD, _TAU, _TD = 0, 2, 3  # rows of the load channels: velocity, torque, torque 
 class _Sums:
     """What a linear design needs of one trajectory, whatever the actuator (computed once per trajectory)."""
 
-    __slots__ = ("X", "gram", "gram_flat", "dt", "zs", "z_order", "cum_abs_td", "cum_abs_tdz", "still_abs_qd",
-                 "tau_peak", "moving", "n")
+    __slots__ = ("X", "gram", "gram_flat", "dt", "zs", "z_order", "abs_td", "cum_abs_td", "cum_abs_tdz",
+                 "still_abs_qd", "tau_peak", "moving", "n")
 
     def __init__(self, traj):
         X = traj._block[2:]
@@ -65,7 +65,7 @@ class _Sums:
         order = np.argsort(z, kind="stable")
         self.zs = z[order]
         self.z_order = np.flatnonzero(moving)[order]  # sample indices in increasing z
-        abs_td = np.abs(td[moving])[order]
+        self.abs_td = abs_td = np.abs(td[moving])[order]
         self.cum_abs_td = np.concatenate(([0.0], np.cumsum(abs_td)))
         # |τ̇_l| z = sign(τ̇_l) q̇_l, accumulated in the same order
         self.cum_abs_tdz = np.concatenate(([0.0], np.cumsum((np.sign(td[moving]) * qd[moving])[order])))

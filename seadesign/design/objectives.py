@@ -169,7 +169,8 @@ class Energy(Objective):
         c = sc.coef
         dt, km2, bw = c.dt_s, c.km2, c.viscous_weight
         g1, g2, qd, td = c.gamma1, c.gamma2, c.load_velocity, c.torque_rate
-        a2, a1, a0 = eq9_quadratic_sums(np.dot, g1, g2, qd, td, float(c.load_power_w.sum()), dt, km2, bw)
+        a2, a1, a0 = (float(v) for v in eq9_quadratic_sums(np.dot, g1, g2, qd, td, float(c.load_power_w.sum()), dt,
+                                                          km2, bw))
         abs_w = c.abs_weight if self.coulomb else 0.0
         if np.ndim(abs_w):  # per-sample Coulomb level (load-dependent gear friction)
             a0 += dt * float(np.sum(c.coulomb_heat_w))

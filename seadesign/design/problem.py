@@ -11,6 +11,7 @@ Trajectories are validated when they are built and trusted here.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -150,18 +151,23 @@ class Scenario:
     """
 
     def __init__(self, task: Task, actuator: ActuatorParams, weight: float, scale: float, parts: MotorAffine,
-                 coef: EnergyCoefficients, segment, elongation_rows):
+                 coef, segment, elongation_rows):
         self.task, self.actuator, self.weight, self.scale = task, actuator, weight, scale
         self.traj = task.trajectory
         self.parts = MotorAffine(*(_scaled(a, scale) for a in parts))
-        if scale == 1.0:
-            self.coef = coef
-        else:
-            import dataclasses
-
-            self.coef = dataclasses.replace(coef, gamma1=scale * coef.gamma1, torque_rate=scale * coef.torque_rate)
+        self._coef = coef  # EnergyCoefficients, or a function computing them (shared by a task's scales)
         self.segment = segment
         self.elongation_rows = scale * elongation_rows  # (2, m): elongation at the smallest and largest torque
+
+    @cached_property
+    def coef(self) -> EnergyCoefficients:
+        """Eq. 9's coefficients with the compliance scaled by ``scale`` (computed when first asked for)."""
+        coef = self._coef if isinstance(self._coef, EnergyCoefficients) else self._coef()
+        if self.scale == 1.0:
+            return coef
+        import dataclasses
+
+        return dataclasses.replace(coef, gamma1=self.scale * coef.gamma1, torque_rate=self.scale * coef.torque_rate)
 
     def at_samples(self, alpha: np.ndarray) -> np.ndarray:
         """Per-sample compliance from the design vector ``alpha`` (length m); its one entry if linear.
@@ -202,7 +208,7 @@ class DesignProblem:
             act = task.actuator or actuator
             traj = task.trajectory
             parts = motor_affine(traj, act)
-            coef = coefficients_from_affine(traj, act, parts)
+            coef = functools.cache(functools.partial(coefficients_from_affine, traj, act, parts))
             tau = traj.torque_nm
             if breakpoints is None:
                 seg = None
@@ -221,7 +227,8 @@ class DesignProblem:
     @cached_property
     def flat(self) -> bool:
         """True when no compliance changes anything: zero torque rate and zero γ1 in every task."""
-        return all(not np.any(sc.coef.torque_rate) and not np.any(sc.coef.gamma1) for sc in self.scenarios)
+        # eq. 7's slope is -r τ̇_l and eq. 1's (friction neglected) is γ1
+        return all(not np.any(sc.parts.velocity.slope) and not np.any(sc.parts.torque.slope) for sc in self.scenarios)
 
     @cached_property
     def kink_scale(self) -> float:

@@ -196,6 +196,9 @@ class RmsBound:
 # ---------------------------------------------------------------------------- problem data
 def _energy_terms(problem, obj):
     """``(a2, a1, z, w, seg, a0)``: per-segment coefficients, kinks and the constant of the weighted eq. 9."""
+    fast = _energy_terms_one_pass(problem, obj)
+    if fast is not None:
+        return fast
     m = problem.m
     a2, a1 = np.zeros(m), np.zeros(m)
     a0 = 0.0
@@ -221,6 +224,48 @@ def _energy_terms(problem, obj):
     if len(zs) == 1:
         return a2, a1, zs[0], ws[0], ss[0], a0
     return a2, a1, np.concatenate(zs), np.concatenate(ws), np.concatenate(ss), a0
+
+
+def _energy_terms_one_pass(problem, obj):
+    """:func:`_energy_terms` for one task at scale 1 with a constant Coulomb level, from per-trajectory sums.
+
+    The smooth part per segment is :func:`seadesign.energy.eq9_quadratic_sums` with an inner
+    product that sums per segment; the kinks, their order and the Coulomb constants are the
+    trajectory's own (:func:`seadesign.design.linear.trajectory_sums`). None when it does not apply.
+    """
+    from ..energy import _coulomb_weights, eq9_quadratic_sums
+    from .linear import trajectory_sums
+
+    if len(problem.scenarios) != 1 or problem.scenarios[0].scale != 1.0:
+        return None
+    sc = problem.scenarios[0]
+    act = sc.actuator
+    if act.gear_load_coulomb_fraction:
+        return None
+    heat_w = coulomb_w = 0.0
+    for w, o in obj.parts:
+        if w:
+            heat_w += sc.weight * w
+            coulomb_w += sc.weight * w if o.coulomb else 0.0
+    m, seg, S = problem.m, sc.segment, trajectory_sums(sc.traj)
+    X, dt = S.X, S.dt
+    qd, tau, td = X[0], X[2], X[3]
+    km2 = act.motor_constant_nm_per_sqrt_w ** 2
+    r = act.gear_ratio
+
+    def dot(u, v):  # one sum per segment
+        return np.bincount(seg, u * v, m)
+
+    g = sc.parts.torque  # friction-free eq. 1: γ1 α + γ2
+    a2, a1, a0s = eq9_quadratic_sums(dot, g.slope, g.offset, qd, td, dot(tau, qd) / act.gear_efficiency, dt, km2,
+                                     act.viscous_nm_s_per_rad * r * r)
+    a2, a1, a0 = heat_w * a2, heat_w * a1, heat_w * float(a0s.sum())
+    abs_weight, heat = _coulomb_weights(act.coulomb_nm, act, km2)
+    c = coulomb_w * dt * abs_weight
+    if not c > 0:
+        return a2, a1, np.zeros(0), np.zeros(0), np.zeros(0, np.intp), a0
+    a0 += coulomb_w * dt * heat * S.n + c * S.still_abs_qd
+    return a2, a1, S.zs, c * S.abs_td, seg[S.z_order], a0
 
 
 def _z_order(sc):
