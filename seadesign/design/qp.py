@@ -13,8 +13,12 @@ minimiser — written with the structure CVXPY cannot see:
   of the first, instead of one auxiliary variable and two rows per sample;
 * the per-sample limits are a box per segment, and the elongation limit two rows.
 
-So the QP has :math:`2m` variables and about ``n + 2m + 2`` sparse rows, and its data are built
-from sorted arrays in one pass. Clarabel solves it to its interior-point tolerance (~1e-8); the
+So the QP has :math:`2m` variables and at most ``n + 2m + 2`` sparse rows, built from sorted arrays in
+one pass. A presolve drops the rows that cannot be active: the elongation couplings have
+non-negative weights, so their multipliers only add a non-negative slope to each :math:`f_s`, and
+some optimum lies below each segment's own smallest minimiser on its box (a flat stretch above it
+costs nothing and only loosens the couplings); the pieces of :math:`f_s` wholly outside the
+tightened box are never the largest there. Clarabel solves it to its interior-point tolerance (~1e-8); the
 caller checks and polishes the point as for the CVXPY program (:func:`~seadesign.design.convex.solve_cvxpy`).
 An infeasible QP is handed back (None) so that the CVXPY program names the conflicting limits.
 """
@@ -89,6 +93,10 @@ def solve_once(problem, objective, constraints, lower, upper):
     # sample with a near-zero torque rate puts its kink arbitrarily far away
     scale = float(np.median(np.abs(K.z))) if K.nk else 0.0
     scale = scale if scale > 0 else 1e-3
+    # presolve: the elongation couplings have non-negative weights, so their multipliers only add a
+    # non-negative slope to each segment's f_s; an optimum then lies below each segment's own smallest
+    # minimiser on its box, which tightens the box (and prunes the pieces of f_s above it)
+    hi = np.minimum(hi, K.argmin(a2, a1, lo, hi)) if any(isinstance(c, ElongationLimit) for c in constraints) else hi
 
     # epigraph rows  S σ u_s - t_s <= -c : the piece right of every kink, and the piece left of each segment's first
     wz = K.w * K.z
@@ -111,30 +119,25 @@ def solve_once(problem, objective, constraints, lower, upper):
     right_end = np.concatenate([nxt, first_z])
     keep = (right_end >= lo[rows_seg]) & (left_end <= hi[rows_seg])
     slopes, icpt, rows_seg = slopes[keep], icpt[keep], rows_seg[keep]
-    n_epi = slopes.size
-    r = np.arange(n_epi)
-    A_epi = sparse.csc_matrix((np.concatenate([slopes * scale, -np.ones(n_epi)]),
-                               (np.concatenate([r, r]), np.concatenate([rows_seg, m + rows_seg]))), shape=(n_epi, 2 * m))
-    b_epi = -icpt
 
-    blocks, rhs = [A_epi], [b_epi]
-    eye = sparse.identity(m, format="csc")
-    zero = sparse.csc_matrix((m, m))
-    up = np.isfinite(hi)
-    if up.any():
-        blocks.append(sparse.hstack([eye[np.flatnonzero(up)], zero[np.flatnonzero(up)]], format="csc"))
-        rhs.append(hi[up] / scale)
-    blocks.append(sparse.hstack([-eye, zero], format="csc"))
-    rhs.append(-lo / scale)
-    for con in constraints:
-        if isinstance(con, ElongationLimit):
-            el = _elongation(problem, con)
-            g = np.vstack([el.g_plus, el.g_minus]) * (scale / el.bound)
-            blocks.append(sparse.hstack([sparse.csc_matrix(g), sparse.csc_matrix((2, m))], format="csc"))
-            rhs.append(np.ones(2))
-    A = sparse.vstack(blocks, format="csc")
-    b = np.concatenate(rhs)
-    P = sparse.diags(np.concatenate([2.0 * a2 * scale * scale, np.zeros(m)]), format="csc")
+    # A x <= b in one sparse build: epigraph rows, box rows (u_s <= hi_s/σ, -u_s <= -lo_s/σ), elongation rows
+    n_epi = slopes.size
+    up = np.flatnonzero(np.isfinite(hi))
+    seg_ids = np.arange(m)
+    el_rows = [c for c in constraints if isinstance(c, ElongationLimit)]
+    g = np.zeros((0, m))
+    if el_rows:
+        el = _elongation(problem, el_rows[0])
+        g = np.vstack([el.g_plus, el.g_minus]) * (scale / el.bound)
+    gi, gj = np.nonzero(g)
+    r0, r1, r2 = n_epi, n_epi + up.size, n_epi + up.size + m
+    rows = np.concatenate([np.arange(n_epi), np.arange(n_epi), r0 + np.arange(up.size), r1 + seg_ids, r2 + gi])
+    cols = np.concatenate([rows_seg, m + rows_seg, up, seg_ids, gj])
+    vals = np.concatenate([slopes * scale, -np.ones(n_epi), np.ones(up.size), -np.ones(m), g[gi, gj]])
+    A = sparse.csc_matrix((vals, (rows, cols)), shape=(r2 + g.shape[0], 2 * m))
+    b = np.concatenate([-icpt, hi[up] / scale, -lo / scale, np.ones(g.shape[0])])
+    diag = np.concatenate([2.0 * a2 * scale * scale, np.zeros(m)])
+    P = sparse.csc_matrix((diag, (np.arange(2 * m), np.arange(2 * m))), shape=(2 * m, 2 * m))
     q = np.concatenate([a1 * scale, np.ones(m)])
 
     settings = clarabel.DefaultSettings()
@@ -150,5 +153,5 @@ def solve_once(problem, objective, constraints, lower, upper):
         from .errors import SolverError
 
         raise SolverError(f"Clarabel returned status {status!r} on the direct QP", status)
-    alpha = np.clip(np.asarray(sol.x[:m], dtype=float) * scale, lo, np.where(up, hi, math.inf))
+    alpha = np.clip(np.asarray(sol.x[:m], dtype=float) * scale, lo, hi)
     return alpha, SOLVER_NAME, "optimal" if status == "Solved" else "optimal_inaccurate", elapsed
