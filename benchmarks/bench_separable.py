@@ -77,7 +77,31 @@ def main(argv=None):
                   f"{t_cv / t_ex:>12.0f} {t_ex / t_lin:>13.2f} {diff:>12.2e} {diff_qp:>12.2e}", flush=True)
     print(f"largest |objective - objective(CVXPY program)| / |objective(CVXPY program)|: exact {worst:.2e}, "
           f"direct QP {worst_qp:.2e}")
+    sweeps(act, args.quick)
     return rows
+
+
+def sweeps(act, quick):
+    """A nonlinear spring in the gear-ratio sweep and the catalogue sweep, against a linear one (goal: <= 3x)."""
+    from seadesign import data
+    from seadesign.actuator import design_actuator
+    from seadesign.book.benchmark import limits
+    from seadesign.tasks import gear_ratio_sweep
+
+    gait = data.gait("walk_Winter", joint="knee")
+    ratios = np.linspace(5.0, 150.0, 100 if quick else 400)
+    lim = limits(act)
+    t_lin, _ = timed(lambda: gear_ratio_sweep(gait, act, ratios, **lim), 3)
+    t_nl, _ = timed(lambda: gear_ratio_sweep(gait, act, ratios, segments=20, **lim), 1 if quick else 3)
+    print(f"gear-ratio sweep, {ratios.size} ratios, 300-sample gait cycle: linear (vectorised) {1e3 * t_lin:.1f} ms, "
+          f"nonlinear m=20 (one exact design per ratio) {1e3 * t_nl:.1f} ms: {t_nl / t_lin:.1f}x (goal <= 3x)")
+    tasks = [data.gait("walk_Winter", "ankle")]
+    cat_ratios = np.linspace(20.0, 150.0, 10 if quick else 20)
+    kw = dict(coulomb_friction_nm=0.036, progress=False, n_jobs=1)
+    t_lin, sel_lin = timed(lambda: design_actuator(tasks, None, cat_ratios, **kw), 1 if quick else 3)
+    t_nl, _ = timed(lambda: design_actuator(tasks, None, cat_ratios, segments=20, **kw), 1 if quick else 3)
+    print(f"catalogue sweep, {len(sel_lin.candidates)} motor x ratio candidates: linear {1e3 * t_lin:.0f} ms, "
+          f"nonlinear m=20 {1e3 * t_nl:.0f} ms: {t_nl / t_lin:.1f}x (goal <= 3x)")
 
 
 if __name__ == "__main__":

@@ -649,7 +649,8 @@ def _shared_compliance(K, A2, A1, lo, hi, s0, gp0, gm0, sides, el, lo_names):
     # not evaluated at it: each piece's end values are extrapolated from two points inside it
     xa, xb = x[:-1], x[1:]
     q1, q3 = xa + 0.25 * (xb - xa), xa + 0.75 * (xb - xa)
-    g1, g3 = grad(q1, True), grad(q3, True)
+    g13 = grad(np.concatenate([q1, q3]), True)  # one vectorised evaluation for both interior points
+    g1, g3 = g13[:q1.size], g13[q1.size:]
     with np.errstate(invalid="ignore", over="ignore"):  # a side's multiplier is unbounded where its budget runs out
         slope = (g3 - g1) / (q3 - q1)
         ga, gb = g1 - slope * (q1 - xa), g3 + slope * (xb - q3)  # just right of xa, just left of xb
