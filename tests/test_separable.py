@@ -3,7 +3,11 @@
 Every comparison goes through ``design_spring(..., segments=m)``: ``method="exact"`` against
 ``method="cvxpy"`` and, where those two differ by more than the tolerance, against an independent
 CVXPY program written here from the per-sample arrays (elongation at every sample) and solved
-with Clarabel at its tightest tolerances.
+with Clarabel at its tightest tolerances. The CVXPY path's direct QP is held to the plain CVXPY
+program (1e-6 relative in the objective). Since an interior-point objective pins a compliance only
+to about the square root of its accuracy, every exact design is also certified from the KKT
+conditions themselves (:func:`_kkt`: multipliers by a small LP, the violation recomputed exactly),
+which bounds each compliance's distance to the optimum where eq. 9 is strongly convex.
 """
 
 import math
@@ -27,7 +31,7 @@ ACT = sd.ActuatorParams.table_i()
 TIGHT = dict(tol_gap_abs=1e-12, tol_gap_rel=1e-12, tol_feas=1e-12, tol_ktratio=1e-10)
 #: Largest disagreements with CVXPY seen, and how often the compliance check ran (reported at the end).
 WORST = {"objective": 0.0, "compliance": 0.0, "examples": 0, "compliance_checked": 0, "compliance_1e-7": 0,
-         "qp": 0.0, "qp_examples": 0}
+         "qp": 0.0, "qp_examples": 0, "kkt": 0.0, "kkt_1e-7": 0, "segments": 0}
 PEAK = "max_velocity_rad_per_s (peak)"
 
 
@@ -170,6 +174,12 @@ def _check(trajs, weights, b, **lim):
     assert ours <= ref + tolerance(ref)  # never worse than CVXPY
     assert abs(ours - ref) <= tolerance(ref), (ours, ref)
     alpha = ex.spring.compliances_rad_per_nm
+    t, dist = _kkt(trajs, weights, b, lim, alpha)  # optimality certified from the KKT conditions themselves
+    WORST["kkt"] = max(WORST["kkt"], t)
+    assert t <= 1e-9, t
+    sure = dist <= 1e-7 * np.abs(alpha)
+    WORST["kkt_1e-7"] += int(np.count_nonzero(sure))
+    WORST["segments"] += alpha.size
     assert np.all(alpha >= (lim.get("lower") or 0.0))
     if lim.get("upper") is not None:
         assert np.all(alpha <= lim["upper"])
@@ -189,6 +199,86 @@ def _check(trajs, weights, b, **lim):
         if np.any(sure):
             WORST["compliance"] = max(WORST["compliance"], float(np.max(np.abs(d[sure]) / np.abs(alpha[sure]))))
     return ex
+
+
+def _kkt(trajs, weights, b, lim, alpha):
+    """KKT certificate of ``alpha``: the smallest relative violation of the optimality conditions over multipliers.
+
+    With per-segment subdifferentials of eq. 9 at ``alpha`` (kinks within 1e-12 relative count as
+    "at"), the box and the couplings (elongation sides and RMS bounds, a multiplier each where tight),
+    a linear program finds multipliers >= 0 that minimise the largest violation ``t`` (relative to each
+    segment's gradient scale), recomputed exactly at the multipliers found. ``t`` at rounding level
+    certifies a global optimum; with strong convexity (a2 > 0) it bounds each compliance's distance to
+    the optimum (see the end). Returns ``(t, distance bound per segment)``.
+    """
+    from scipy.optimize import linprog
+
+    from seadesign.design import build_constraints
+    from seadesign.design.objectives import parse_objective
+    from seadesign.design.problem import DesignProblem, as_tasks
+
+    kw = _design_kwargs(lim)
+    objective = kw.pop("objective", "energy")
+    lower, upper = kw.pop("min_compliance_rad_per_nm", 0.0), kw.pop("max_compliance_rad_per_nm", None)
+    tol = kw.pop("compliance_tolerance", 0.0)
+    cons = build_constraints(ACT, **kw)
+    m = b.size - 1
+    problem = DesignProblem(as_tasks(trajs, weights), ACT, m, b, [1.0] if tol == 0 else [1 - tol, 1 + tol], "sum")
+    obj = parse_objective(objective)
+    a2, a1, z, w, seg, _ = separable._energy_terms(problem, obj)
+    lo, hi, _, _ = separable._box(problem, cons, lower, upper)
+    couplings = []  # (gradient per segment at alpha, tight)
+    for c in cons:
+        if isinstance(c, sd.design.constraints.ElongationLimit):
+            el = separable._elongation(problem, c)
+            for g in (el.g_plus, el.g_minus):
+                couplings.append((g, g @ alpha >= el.bound * (1 - 1e-9), max(el.bound - g @ alpha, 0.0)))
+        elif separable._rms(c):
+            for q in separable._rms_bounds(problem, c):
+                couplings.append((2 * q.p2 * alpha + q.p1, q.value(alpha) >= q.c * (1 - 1e-9),
+                                  max(q.c - q.value(alpha), 0.0)))
+    d_lo, d_hi, scale = np.zeros(m), np.zeros(m), np.zeros(m)
+    for s in range(m):
+        k = seg == s
+        zk, wk, x = z[k], w[k], alpha[s]
+        near = np.abs(zk - x) <= 1e-12 * np.maximum(np.abs(x), np.abs(zk))
+        smooth = 2 * a2[s] * x + a1[s]
+        base = smooth + wk[(zk < x) & ~near].sum() - wk[(zk > x) & ~near].sum()
+        d_lo[s], d_hi[s] = base - wk[near].sum(), base + wk[near].sum()
+        scale[s] = abs(2 * a2[s] * x) + abs(a1[s]) + wk.sum() + 1e-300
+    nv = len(couplings)
+    G = np.array([g for g, _, _ in couplings]).reshape(nv, m)
+    rows, rhs = [], []
+    for s in range(m):
+        at_lo, at_hi = alpha[s] <= lo[s] * (1 + 1e-12) + 1e-300, alpha[s] >= hi[s] * (1 - 1e-12)
+        if at_lo and at_hi:
+            continue  # a fixed compliance
+        if not at_lo:  # d_lo + c <= t·scale
+            rows.append(np.concatenate([G[:, s], [-scale[s]]])), rhs.append(-d_lo[s])
+        if not at_hi:  # -(d_hi + c) <= t·scale
+            rows.append(np.concatenate([-G[:, s], [-scale[s]]])), rhs.append(d_hi[s])
+    if not rows:
+        return 0.0, np.zeros(m)
+    bounds = [(0, None) if tight else (0, 0) for _, tight, _ in couplings] + [(0, None)]
+    res = linprog(np.r_[np.zeros(nv), 1.0], A_ub=np.array(rows), b_ub=np.array(rhs), bounds=bounds, method="highs")
+    assert res.status == 0, res.message
+    # the violation recomputed at the multipliers found (the LP solver's own tolerance is ~1e-7), per row
+    A = np.array(rows)
+    lam = np.maximum(res.x[:nv], 0.0)
+    t = float(max(np.max((A[:, :nv] @ lam - np.array(rhs)) / -A[:, nv]), 0.0))
+    # distance to the optimum α*: with f(y) >= f(α) + g·(y - α) + Σ a2_s (y_s - α_s)² and α* feasible,
+    # Σ a2 d² <= Σ ε_s|d_s| + Σ λ_i δ_i (ε = t·scale, δ the slack of a coupling counted tight), so
+    # X = sqrt(Σ a2 d²) <= (B + sqrt(B² + 4E))/2 with B = sqrt(Σ ε²/a2), E = Σ λ δ, and |d_s| <= X/sqrt(a2_s)
+    eps = t * scale
+    if np.any((a2 <= 0) & (eps > 0)):
+        return t, np.full(m, np.inf)
+    pos = a2 > 0
+    B = math.sqrt(float(np.sum(eps[pos] ** 2 / a2[pos])))
+    E = float(sum(lam_i * d for lam_i, (_, _, d) in zip(lam, couplings)))
+    X = 0.5 * (B + math.sqrt(B * B + 4 * E))
+    dist = np.full(m, np.inf)
+    dist[pos] = X / np.sqrt(a2[pos])
+    return t, dist
 
 
 # ---------------------------------------------------------------------------- against CVXPY
@@ -366,7 +456,8 @@ def test_report_worst_disagreement(capsys):
               f"designs; strong-convexity distance certificate on {WORST['compliance_checked']}; "
               f"segments pinned to 1e-7 by it: {WORST['compliance_1e-7']}, largest disagreement there "
               f"{WORST['compliance']:.3g}; direct QP against the CVXPY program: largest relative objective gap "
-              f"{WORST['qp']:.3g} over {WORST['qp_examples']} designs")
+              f"{WORST['qp']:.3g} over {WORST['qp_examples']} designs; KKT certificate: largest relative violation "
+              f"{WORST['kkt']:.3g}, compliances certified to 1e-7 relative: {WORST['kkt_1e-7']} of {WORST['segments']}")
     if WORST["examples"] >= 20:  # the certificate runs on most designs
         assert WORST["compliance_checked"] >= WORST["examples"] // 2
 
