@@ -82,6 +82,8 @@ def main(argv=None) -> int:
     sub = ratios[:: 20]  # the old loop on every 20th ratio, scaled to 2 000
     t_old = median_time(lambda: old_tasks.gear_ratio_sweep(ogait, oact, sub, **lim), 1) * ratios.size / sub.size
     row("gear sweep, 2000 ratios, 300-sample gait cycle", t_old, t_new, 0.1)
+    t_nl = median_time(lambda: design_gear_ratios(gait, act, ratios, segments=20, **lim), 3)
+    row("gear sweep, nonlinear m=20 (goal: 3x the linear)", math.nan, t_nl, 3 * t_new)
     tr = periodic_task(3000)
     otr = as_old(old, tr)
     nl = dict(segments=50, max_velocity_rad_per_s=act.max_velocity_rad_per_s, max_elongation_rad=math.radians(15))
@@ -98,8 +100,10 @@ def main(argv=None) -> int:
     print(f"{'workload':50s} {'old [ms]':>10s} {'new [ms]':>10s} {'old/new':>8s} {'target [ms]':>11s} {'new/target':>10s}")
     for name, a, b, tgt in rows:
         shown = f"{1e3 * tgt:11.3f} {b / tgt:10.2f}" if math.isfinite(tgt) else f"{'-':>11s} {'-':>10s}"
-        print(f"{name:50s} {1e3 * a:10.3f} {1e3 * b:10.3f} {a / b:8.1f} {shown}")
-    print(f"batch throughput (gear sweep): {ratios.size / rows[4][2]:,.0f} linear designs per second (target >= 20,000)")
+        old_ms, ratio = (f"{1e3 * a:10.3f}", f"{a / b:8.1f}") if math.isfinite(a) else (f"{'-':>10s}", f"{'-':>8s}")
+        print(f"{name:50s} {old_ms} {1e3 * b:10.3f} {ratio} {shown}")
+    print(f"batch throughput (gear sweep): {ratios.size / rows[4][2]:,.0f} linear designs per second (target >= 20,000); "
+          f"nonlinear m=20: {ratios.size / rows[5][2]:,.0f} per second")
     print(f"direct QP against the plain CVXPY program: relative objective difference {agree:.1e} (target <= 1e-6); "
           f"exact against the CVXPY program: "
           f"{abs(values['exact'] - values['cvxpy program']) / abs(values['cvxpy program']):.1e}")

@@ -89,12 +89,13 @@ def sweeps(act, quick):
     from seadesign.tasks import gear_ratio_sweep
 
     gait = data.gait("walk_Winter", joint="knee")
-    ratios = np.linspace(5.0, 150.0, 100 if quick else 400)
+    ratios = np.linspace(5.0, 150.0, 200 if quick else 2000)
     lim = limits(act)
     t_lin, _ = timed(lambda: gear_ratio_sweep(gait, act, ratios, **lim), 3)
     t_nl, _ = timed(lambda: gear_ratio_sweep(gait, act, ratios, segments=20, **lim), 1 if quick else 3)
     print(f"gear-ratio sweep, {ratios.size} ratios, 300-sample gait cycle: linear (vectorised) {1e3 * t_lin:.1f} ms, "
-          f"nonlinear m=20 (one exact design per ratio) {1e3 * t_nl:.1f} ms: {t_nl / t_lin:.1f}x (goal <= 3x)")
+          f"nonlinear m=20 (vectorised, exact solver where elongation binds) {1e3 * t_nl:.1f} ms: {t_nl / t_lin:.1f}x "
+          f"(goal <= 3x)")
     tasks = [data.gait("walk_Winter", "ankle")]
     cat_ratios = np.linspace(20.0, 150.0, 10 if quick else 20)
     kw = dict(coulomb_friction_nm=0.036, progress=False, n_jobs=1)

@@ -380,7 +380,22 @@ def motor_affine(traj: LoadTrajectory, actuator: ActuatorParams, gear_ratios=Non
     if gear_ratios is None:  # one product of the kernels' coefficient rows with the channel block
         rows = _stacked_rows(actuator) @ traj._block[2:]
         return MotorAffine(*(Affine(rows[2 * k], rows[2 * k + 1]) for k in range(4)))
-    r, col = np.asarray(gear_ratios, dtype=float)[None, :], (lambda v: v[:, None])
+    r = np.asarray(gear_ratios, dtype=float)
+    split = _ratio_rows(actuator)
+    if split is not None:  # each part is r·(row₁ @ X) + (row₋₁ @ X)/r: two products per part, not the kernels per column
+        up, down = split
+        X = traj._block[2:]
+        pu, pd = up @ X, down @ X  # (8, n)
+        inv = 1.0 / r
+        cols = []
+        for k in range(8):
+            a = np.multiply.outer(pu[k], r) if up[k].any() else None
+            if down[k].any():
+                d = np.multiply.outer(pd[k], inv)
+                a = d if a is None else a + d
+            cols.append(a if a is not None else np.zeros((X.shape[1], r.size)))
+        return MotorAffine(*(Affine(cols[2 * k], cols[2 * k + 1]) for k in range(4)))
+    r, col = r[None, :], (lambda v: v[:, None])
     return _affine_parts(col(traj.velocity_rad_per_s), col(traj.acceleration_rad_per_s2), col(traj.torque_nm),
                          col(traj.torque_rate_nm_per_s), col(traj.torque_accel_nm_per_s2), actuator, r)
 
@@ -404,6 +419,23 @@ def _stacked_rows(actuator) -> np.ndarray:
         rows = np.array([v for part in affine_rows(actuator) for v in part])
         object.__setattr__(actuator, "_affine_matrix", rows)
     return rows
+
+
+def _ratio_rows(actuator):
+    """``(M₁, M₋₁)`` with ``affine_rows`` at ratio r equal to ``r M₁ + M₋₁/r`` (eqs. 7, 1, 5 hold r and 1/r only).
+
+    Found from the kernels at r = 1 and r = 2 and checked at r = 3; None if the check fails
+    (then :func:`motor_affine` evaluates the kernels per ratio). Cached on the record.
+    """
+    split = actuator.__dict__.get("_ratio_rows", False)
+    if split is False:
+        m1, m2, m3 = (_stacked_rows(actuator.replace(gear_ratio=g)) for g in (1.0, 2.0, 3.0))
+        up = (m2 - 0.5 * m1) / 1.5  # from m(1) = M₁ + M₋₁ and m(2) = 2M₁ + M₋₁/2
+        down = m1 - up
+        ok = np.allclose(3.0 * up + down / 3.0, m3, rtol=1e-12, atol=1e-300)
+        split = (up, down) if ok else None
+        object.__setattr__(actuator, "_ratio_rows", split)
+    return split
 
 
 #: The load channels that eqs. 7, 1 and 5 are linear in, in the order of :func:`affine_rows`.

@@ -291,7 +291,11 @@ def monte_carlo(spring, traj: LoadTrajectory, actuator: ActuatorParams, draws: i
 
 
 def gear_ratio_sweep(traj, actuator: ActuatorParams, gear_ratios, motors: dict | None = None, **design_kw) -> pd.DataFrame:
-    """Optimal linear spring at each gear ratio (and motor), with the exact solver.
+    """Optimal spring at each gear ratio (and motor), with the exact solvers.
+
+    Linear springs, and nonlinear ones (``segments=m``), with peak limits and the elongation limit
+    are designed for every ratio at once (:func:`~seadesign.design.batch.design_gear_ratios`);
+    other arguments run :func:`~seadesign.design.design_spring` ratio by ratio.
 
     Parameters
     ----------
@@ -322,8 +326,8 @@ def gear_ratio_sweep(traj, actuator: ActuatorParams, gear_ratios, motors: dict |
     if np.any(ratios <= 0):
         raise ValueError(f"gear_ratios must be positive, got {gear_ratios!r}")
     motors = motors or {"actuator": actuator}
-    batch_kw = {"max_velocity_rad_per_s", "max_elongation_rad", "max_torque_nm", "max_voltage_v",
-                "min_compliance_rad_per_nm", "max_compliance_rad_per_nm", "weights"}
+    batch_kw = {"max_velocity_rad_per_s", "max_elongation_rad", "max_torque_nm", "max_voltage_v", "max_current_a",
+                "min_compliance_rad_per_nm", "max_compliance_rad_per_nm", "weights", "segments", "breakpoints_nm"}
     vectorised = (set(design_kw) <= batch_kw and design_kw.get("velocity_norm", "peak") == "peak")
     rows = []
     for name, act in motors.items():
@@ -334,8 +338,9 @@ def gear_ratio_sweep(traj, actuator: ActuatorParams, gear_ratios, motors: dict |
             for k, g in enumerate(ratios):
                 row = {"motor": name, "gear_ratio": float(g), "feasible": bool(b.feasible[k]),
                        "reason": ", ".join(b.conflicts[k])}
-                if b.feasible[k]:
-                    row.update(compliance_mrad_per_nm=1e3 * b.compliance_rad_per_nm[k],
+                if b.feasible[k]:  # a nonlinear spring has no single compliance (NaN, as in the loop below)
+                    row.update(compliance_mrad_per_nm=1e3 * b.compliance_rad_per_nm[k] if b.compliances_rad_per_nm is None
+                               else np.nan,
                                energy_convex_j=b.energy_convex_j[k], energy_exact_j=b.energy_exact_j[k],
                                peak_velocity_rad_per_s=b.peak_velocity_rad_per_s[k], peak_power_w=b.peak_power_w[k])
                 rows.append(row)

@@ -492,3 +492,36 @@ def test_current_limits_take_the_exact_path(seed, m, frac, kind, e):
                            solver="CLARABEL", **lim)
     assert ex.objective_value <= cv.objective_value + 1e-7 * abs(cv.objective_value)
     assert ex.objective_value == pytest.approx(cv.objective_value, rel=1e-6)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**32 - 1), m=st.integers(2, 10), zero=st.booleans(),
+       e=st.sampled_from([None, 0.005, 0.01, 0.02, 0.05]), v=st.sampled_from([None, 150.0, 257.0]),
+       u=st.sampled_from([None, 24.0, 36.0]), i=st.sampled_from([None, 20.0]), n_tasks=st.integers(1, 2))
+def test_gear_ratio_batch_matches_design_spring(seed, m, zero, e, v, u, i, n_tasks):
+    """The nonlinear gear-ratio sweep, column by column, equals design_spring at that ratio (exact path)."""
+    from seadesign.design.batch import design_gear_ratios
+
+    rng = np.random.default_rng(seed)
+    trajs = _tasks(rng, n_tasks, 150)
+    weights = list(rng.uniform(0.2, 1.0, n_tasks))
+    b = _breakpoints(rng, [t.torque_nm for t in trajs], m, zero)
+    ratios = np.array([5.0, 10.0, 17.0, 25.0, 36.0, 50.0, 80.0, 120.0])
+    lim = {k: x for k, x in dict(max_elongation_rad=e, max_velocity_rad_per_s=v, max_voltage_v=u,
+                                 max_current_a=i).items() if x}
+    batch = design_gear_ratios(trajs, ACT, ratios, weights=weights, segments=m, breakpoints_nm=b, **lim)
+    for k, r in enumerate(ratios):
+        act = ACT.replace(gear_ratio=float(r))
+        try:
+            one = design_spring(trajs, act, segments=m, breakpoints_nm=b, weights=weights, **lim)
+        except InfeasibleDesignError as exc:
+            assert not batch.feasible[k]
+            assert set(batch.conflicts[k]) == set(exc.conflicts)
+            continue
+        assert batch.feasible[k], batch.conflicts[k]
+        assert batch.energy_convex_j[k] == pytest.approx(one.energy_convex_j, rel=1e-9, abs=1e-12)
+        assert batch.energy_exact_j[k] == pytest.approx(one.energy_exact_j, rel=1e-9, abs=1e-12)
+        assert batch.peak_velocity_rad_per_s[k] == pytest.approx(one.peak_velocity_rad_per_s, rel=1e-9)
+        np.testing.assert_allclose(batch.compliances_rad_per_nm[k], one.spring.compliances_rad_per_nm, rtol=1e-7,
+                                   atol=1e-12)
+        assert set(batch.active[k]) == set(one.active_constraints)

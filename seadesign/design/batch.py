@@ -28,13 +28,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import MAX_MAGNITUDE, as_array, as_nonnegative, as_positive
+from .._checks import MAX_MAGNITUDE, as_array, as_int, as_nonnegative, as_positive
 from ..model import _power, _sign, motor_affine  # the package-internal (unchecked) kernels of eqs. 1 and 8
 from ..parameters import ActuatorParams
+from ..springs import PiecewiseLinearSpring, _elongation_matrix
 from .constraints import ElongationLimit, VelocityLimit
 from .core import build_constraints
-from .exact import argmin_sorted_batch
-from .problem import as_tasks
+from .exact import argmin_sorted_batch, argmin_sorted_ranges
+from .problem import as_tasks, default_breakpoints
 from .report import FEASIBILITY_RTOL
 
 __all__ = ["BatchDesigns", "design_gear_ratios"]
@@ -60,6 +61,11 @@ class BatchDesigns:
         Worst task, with friction (eqs. 7, 1, 5, 8) [rad/s], [N·m], [V], [W].
     active : list of tuple of str
         Constraints holding with equality (1e-6 relative) at each optimum.
+    compliances_rad_per_nm : ndarray, shape (K, m), optional
+        A nonlinear spring's segment compliances at each ratio [rad/(N·m)] (``compliance_rad_per_nm``
+        is then their largest).
+    breakpoints_nm : ndarray, optional
+        Its torque breakpoints [N·m].
     """
 
     gear_ratio: np.ndarray
@@ -73,6 +79,8 @@ class BatchDesigns:
     peak_voltage_v: np.ndarray
     peak_power_w: np.ndarray
     active: list
+    compliances_rad_per_nm: np.ndarray | None = None
+    breakpoints_nm: np.ndarray | None = None
 
 
 def _interval_columns(slope, offset, bound):
@@ -89,8 +97,9 @@ def _interval_columns(slope, offset, bound):
 
 
 def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=None, max_velocity_rad_per_s=None,
-                       max_elongation_rad=None, max_torque_nm=None, max_voltage_v=None,
-                       min_compliance_rad_per_nm: float = 0.0, max_compliance_rad_per_nm=None) -> BatchDesigns:
+                       max_elongation_rad=None, max_torque_nm=None, max_voltage_v=None, max_current_a=None,
+                       min_compliance_rad_per_nm: float = 0.0, max_compliance_rad_per_nm=None, segments: int = 1,
+                       breakpoints_nm=None) -> BatchDesigns:
     """The energy-optimal linear spring (eq. 9) at every gear ratio at once, vectorised over the ratios.
 
     Gives, column by column, what :func:`~seadesign.design.design_spring` gives
@@ -109,8 +118,16 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
         Task weights.
     max_velocity_rad_per_s, max_elongation_rad, max_torque_nm, max_voltage_v : float or True, optional
         As for :func:`~seadesign.design.design_spring` (peak velocity; friction neglected in torque and voltage).
+    max_current_a : float, optional
+        Peak motor current [A], friction neglected (as for :func:`~seadesign.design.design_spring`).
     min_compliance_rad_per_nm, max_compliance_rad_per_nm : float, optional
         Compliance bounds [rad/(N·m)].
+    segments : int, default 1
+        ``m > 1``: a nonlinear spring of ``m`` segments at every ratio (:func:`_nonlinear`): the
+        segments' problems for all ratios at once, and the exact decomposition solver of
+        :mod:`~seadesign.design.separable` for the ratios whose elongation limit binds.
+    breakpoints_nm : array_like, optional
+        The segments' torque breakpoints [N·m] (default: equal widths over the torque range and zero).
 
     Returns
     -------
@@ -132,9 +149,19 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
                                                                          max_compliance_rad_per_nm)
     cons = build_constraints(actuator.replace(gear_ratio=float(r[0])), max_velocity_rad_per_s=max_velocity_rad_per_s,
                              max_elongation_rad=max_elongation_rad, max_torque_nm=max_torque_nm,
-                             max_voltage_v=max_voltage_v)
+                             max_voltage_v=max_voltage_v, max_current_a=max_current_a)
     if any(isinstance(con, VelocityLimit) and con.p != math.inf for con in cons):
         raise ValueError("design_gear_ratios supports a peak velocity limit only (velocity_norm='peak')")
+    segments = as_int("segments", segments, minimum=1)
+    if segments > 1 or breakpoints_nm is not None:
+        if breakpoints_nm is None:
+            b = default_breakpoints(tasks, segments)
+        else:
+            b = PiecewiseLinearSpring(breakpoints_nm, np.zeros(np.size(breakpoints_nm) - 1)).breakpoints_nm
+            if b.size - 1 != segments:
+                raise ValueError(f"breakpoints_nm gives {b.size - 1} segments but segments={segments}")
+        if segments > 1:
+            return _nonlinear(tasks, actuator, r, cons, lower, upper, b)
     K = r.size
     km2 = actuator.motor_constant_nm_per_sqrt_w ** 2
     mu, bm = actuator.coulomb_nm, actuator.viscous_nm_s_per_rad
@@ -172,7 +199,7 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
                 lo_c, hi_c = (-np.inf, con.bound / ext) if ext > 0 else (-np.inf, np.inf)
                 lo_c, hi_c = np.full(K, lo_c), np.full(K, hi_c)
             else:  # a per-sample limit: its own affine part, here with a column per ratio
-                part = con.sample_bounds(SimpleNamespace(parts=parts))
+                part = con.sample_bounds(SimpleNamespace(parts=parts, actuator=actuator))
                 lo_c, hi_c = _interval_columns(part.slope, part.offset, con.bound)
             los[2 + k] = np.maximum(los[2 + k], lo_c)
             his[2 + k] = np.minimum(his[2 + k], hi_c)
@@ -219,7 +246,12 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
         ext = max(abs(float(tr.torque_nm.min())), abs(float(tr.torque_nm.max())))
         peak_of = {"velocity": peak_dq, "torque": np.abs(tau0).max(axis=0), "voltage": np.abs(volt0).max(axis=0)}
         for con in cons:  # the feasibility check every design passes (friction neglected, as the constraints are)
-            val = np.abs(xf) * ext if isinstance(con, ElongationLimit) else peak_of[con.part]
+            if isinstance(con, ElongationLimit):
+                val = np.abs(xf) * ext
+            elif con.part is None:  # the peak current: the friction-free torque over k_t
+                val = np.abs(tau0).max(axis=0) / actuator.torque_constant_nm_per_a
+            else:
+                val = peak_of[con.part]
             viol |= feasible & (val > con.bound * (1 + FEASIBILITY_RTOL))
             act_flags[con.name] |= val >= con.bound * (1 - 1e-6)
     if viol.any():
@@ -229,3 +261,232 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
     active = [tuple(n for n, f in act_flags.items() if f[k]) if feasible[k] else () for k in range(K)]
     return BatchDesigns(r, feasible, conflicts, x, nan(e9), nan(e8), nan(peaks["v"]), nan(peaks["t"]), nan(peaks["u"]),
                         nan(peaks["p"]), active)
+
+
+def _segment_reduce(values, order, starts, full, m, ufunc, empty):
+    """Per-segment ``ufunc.reduce`` of ``(n, K)`` rows grouped by segment; ``empty`` where a segment has none."""
+    out = np.full((m,) + values.shape[1:], empty)
+    if starts.size:
+        out[full] = ufunc.reduceat(values[order], starts, axis=0)
+    return out
+
+
+def _one_coupling(a2, a1, z, cum, kstart, cnt, r, lo, hi, g, e):
+    r"""Minimisers of :math:`\sum_s f_s` on the box with :math:`g\cdot\alpha \le e` tight, for ``R`` ratios at once.
+
+    For a multiplier :math:`\lambda \ge 0` the segments' minimisers of :math:`f_s + \lambda g_s\alpha`
+    give a non-increasing, piecewise-linear coupling :math:`C(\lambda) = g\cdot\alpha(\lambda)`;
+    :math:`C(\lambda) = e` is found by regula falsi (Illinois), which lands on the root once both
+    ends share a linear piece. Returns ``(alpha (m, R), converged (R,))``; a ratio that has not
+    converged is left to the exact solver.
+    """
+    m, R = a2.shape
+    start, count, scale = np.repeat(kstart, R), np.repeat(cnt, R), np.tile(r, m)
+    A2, LO, HI = a2.ravel(), lo.ravel(), hi.ravel()
+
+    def at(lam):
+        x = argmin_sorted_ranges(A2, (a1 + g[:, None] * lam[None, :]).ravel(), z, cum, start, count, scale, LO, HI)
+        x = x.reshape(m, R)
+        return x, g @ x
+
+    tol = 1e-14 * e
+    xa, ca = at(np.zeros(R))
+    la = np.zeros(R)
+    lb = np.ones(R)
+    xb, cb = at(lb)
+    for _ in range(120):  # a bracket: C(lb) <= e (C falls to g·lo <= e, checked by the caller's feasibility)
+        high = cb > e
+        if not high.any():
+            break
+        la, ca, xa = np.where(high, lb, la), np.where(high, cb, ca), np.where(high[None, :], xb, xa)
+        lb = np.where(high, 16.0 * lb, lb)
+        xb, cb = at(lb)
+    fa, fb = ca - e, cb - e
+    side = np.zeros(R, np.int8)
+    done = np.abs(fb) <= tol
+    for _ in range(60):
+        if done.all():
+            break
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lam = lb - fb * (lb - la) / (fb - fa)
+        bad = ~np.isfinite(lam) | (lam <= la) | (lam >= lb)
+        lam = np.where(bad, 0.5 * (la + lb), lam)
+        x, c = at(lam)
+        f = c - e
+        hit = np.abs(f) <= tol
+        upper = (f > 0) & ~done
+        lower_ = (f <= 0) & ~done
+        la, fa, xa = np.where(upper, lam, la), np.where(upper, f, fa), np.where(upper[None, :], x, xa)
+        fb = np.where(upper & (side == 1), 0.5 * fb, fb)
+        lb, fb, xb = np.where(lower_, lam, lb), np.where(lower_, f, fb), np.where(lower_[None, :], x, xb)
+        fa = np.where(lower_ & (side == -1), 0.5 * fa, fa)
+        side = np.where(upper, 1, np.where(lower_, -1, side)).astype(np.int8)
+        done |= hit | (np.nextafter(la, lb) >= lb)
+    cb_true = g @ xb
+    ok = done & (np.abs(cb_true - e) <= tol) & (cb_true <= e * (1 + 1e-12))
+    return xb, ok
+
+
+def _nonlinear(tasks, actuator, r, cons, lower, upper, b) -> BatchDesigns:
+    r"""A nonlinear spring (breakpoints ``b``) at every gear ratio ``r``: :func:`design_gear_ratios` with ``segments > 1``.
+
+    At each ratio the problem is the separable one of :mod:`~seadesign.design.separable`: per
+    segment :math:`a_{2s}\alpha^2 + a_{1s}\alpha + r\sum_k w_k|\alpha - z_k|` (the kinks do not
+    depend on the ratio, their weights scale with it) on a box set by the per-sample limits, with
+    the two elongation couplings. Everything but the couplings is computed for all (segment, ratio)
+    pairs at once (:func:`~seadesign.design.exact.argmin_sorted_ranges`); where the box optimum
+    breaks the elongation limit, the exact solver runs for that ratio.
+    """
+    from ..energy import _coulomb_weights, eq9_quadratic_sums
+    from .separable import Elongation, solve_arrays, _per_sample
+    from .errors import InfeasibleDesignError
+
+    K, m = r.size, b.size - 1
+    km2 = actuator.motor_constant_nm_per_sqrt_w ** 2
+    mu, bm, kt = actuator.coulomb_nm, actuator.viscous_nm_s_per_rad, actuator.torque_constant_nm_per_a
+    c1, heat = _coulomb_weights(mu, actuator.replace(gear_ratio=1.0), km2)  # c_abs = r·c1
+    names = ["min_compliance_rad_per_nm", "max_compliance_rad_per_nm"] + [c.name for c in cons]
+    lo, hi = np.full((m, K), lower), np.full((m, K), upper)
+    lo_by, hi_by = np.zeros((m, K), np.intp), np.ones((m, K), np.intp)
+    a2, a1, a0 = np.zeros((m, K)), np.zeros((m, K)), np.zeros(K)
+    zs, ws, ss = [], [], []
+    gp, gm = np.zeros(m), np.zeros(m)
+    elong = next((c for c in cons if isinstance(c, ElongationLimit)), None)
+    per_task = []
+    for t in tasks:
+        tr, wt = t.trajectory, t.weight
+        dt = tr.dt_s
+        tau, qd, td = tr.torque_nm, tr.velocity_rad_per_s, tr.torque_rate_nm_per_s
+        seg = np.searchsorted(b[1:-1], tau, side="right")
+        E = np.zeros((m, tau.size))
+        E[seg, np.arange(tau.size)] = 1.0  # segment membership: per-segment sums are E @ (per-sample products)
+
+        def dot(u, v, E=E):
+            p = u * v
+            return E @ p if p.ndim == 2 else (E @ p)[:, None]
+
+        parts = motor_affine(tr, actuator, r)
+        g = parts.torque  # friction-free eq. 1, (n, K)
+        s2, s1, s0 = eq9_quadratic_sums(dot, g.slope, g.offset, qd, td, dot(tau, qd) / actuator.gear_efficiency, dt,
+                                        km2, bm * r * r)
+        a2 += wt * s2
+        a1 += wt * s1
+        a0 += wt * s0.sum(axis=0)
+        moving = td != 0
+        if c1 > 0:
+            zs.append(qd[moving] / td[moving])
+            ws.append(wt * dt * c1 * np.abs(td[moving]))
+            ss.append(seg[moving])
+            a0 += wt * dt * (heat * tau.size + c1 * r * np.abs(qd[~moving]).sum())
+        order = np.argsort(seg, kind="stable")
+        cnt = np.bincount(seg, minlength=m)
+        full = cnt > 0
+        starts = (np.cumsum(cnt) - cnt)[full]
+        sc = SimpleNamespace(parts=parts, actuator=actuator)
+        for k, con in enumerate(cons):
+            if not _per_sample(con):
+                continue
+            part = con.sample_bounds(sc)
+            sl, off, bound = part.slope, part.offset, con.bound
+            with np.errstate(divide="ignore", invalid="ignore"):
+                x1, x2 = (-bound - off) / sl, (bound - off) / sl
+            lo_i, hi_i = np.fmin(x1, x2), np.fmax(x1, x2)
+            flat = sl == 0
+            if flat.any():  # a sample that does not depend on the compliance: no bound, or no compliance at all
+                ok = np.abs(off) <= bound * (1 + 1e-12)
+                lo_i = np.where(flat, np.where(ok, -np.inf, np.inf), lo_i)
+                hi_i = np.where(flat, np.where(ok, np.inf, -np.inf), hi_i)
+            seg_lo = _segment_reduce(lo_i, order, starts, full, m, np.maximum, -np.inf)
+            seg_hi = _segment_reduce(hi_i, order, starts, full, m, np.minimum, np.inf)
+            up, dn = seg_lo > lo, seg_hi < hi
+            lo, lo_by = np.where(up, seg_lo, lo), np.where(up, 2 + k, lo_by)
+            hi, hi_by = np.where(dn, seg_hi, hi), np.where(dn, 2 + k, hi_by)
+        rows = _elongation_matrix(np.array([tau.min(), tau.max()]), b)
+        gp, gm = np.maximum(gp, np.max(np.maximum(rows, 0.0), axis=0)), np.maximum(gm, np.max(np.maximum(-rows, 0.0), axis=0))
+        per_task.append((tr, wt, parts, seg))
+    # kinks sorted by (segment, z) once for every ratio
+    z = np.concatenate(zs) if zs else np.zeros(0)
+    w0 = np.concatenate(ws) if ws else np.zeros(0)
+    kseg = np.concatenate(ss) if ss else np.zeros(0, np.intp)
+    order = np.argsort(z, kind="stable")
+    order = order[np.argsort(kseg[order], kind="stable")]
+    z, w0, kseg = z[order], w0[order], kseg[order]
+    cnt = np.bincount(kseg, minlength=m)
+    kstart = np.cumsum(cnt) - cnt
+    cum = np.concatenate(([0.0], np.cumsum(w0)))
+    box_ok = np.all(lo <= hi * (1 + 1e-12) + 1e-15, axis=0)
+    hi_c = np.maximum(lo, hi)
+    alpha = argmin_sorted_ranges(a2.ravel(), a1.ravel(), z, cum, np.repeat(kstart, K), np.repeat(cnt, K),
+                                 np.tile(r, m), lo.ravel(), hi_c.ravel()).reshape(m, K)
+    feasible = box_ok.copy()
+    conflicts = [()] * K
+    bad_cols = np.flatnonzero(~box_ok)
+    if bad_cols.size:  # the first empty segment of each infeasible ratio names its two limits
+        s_bad = np.argmax(lo[:, bad_cols] > hi[:, bad_cols] * (1 + 1e-12) + 1e-15, axis=0)
+        for k, i, j in zip(bad_cols.tolist(), lo_by[s_bad, bad_cols].tolist(), hi_by[s_bad, bad_cols].tolist()):
+            conflicts[k] = tuple(dict.fromkeys((names[i], names[j])))
+    if elong is not None:
+        over = box_ok & ((gp @ alpha > elong.bound * (1 + 1e-12)) | (gm @ alpha > elong.bound * (1 + 1e-12)))
+        el = Elongation(gp, gm, elong.bound, elong.name)
+        lo_names, hi_names = np.array(names, dtype=object)[lo_by], np.array(names, dtype=object)[hi_by]
+        # one side over: its multiplier for all those ratios at once (regula falsi on the piecewise-linear
+        # coupling), kept where it converges and leaves the other side within its bound
+        for g, other in ((gp, gm), (gm, gp)):
+            cols = np.flatnonzero(over & (g @ alpha > elong.bound * (1 + 1e-12))
+                                  & (other @ alpha <= elong.bound * (1 + 1e-12)))
+            if cols.size:
+                got, ok = _one_coupling(a2[:, cols], a1[:, cols], z, cum, kstart, cnt, r[cols], lo[:, cols],
+                                        hi_c[:, cols], g, elong.bound)
+                ok &= other @ got <= elong.bound * (1 + 1e-12)
+                alpha[:, cols[ok]] = got[:, ok]
+                over[cols[ok]] = False
+        for k in np.flatnonzero(over):  # the coupled problem, exactly, where the box optimum breaks the limit
+            try:
+                alpha[:, k] = solve_arrays(a2[:, k], a1[:, k], z, r[k] * w0, kseg, lo[:, k], hi[:, k], el,
+                                           lo_names=lo_names[:, k], hi_names=hi_names[:, k], z_sorted=True)
+            except InfeasibleDesignError as exc:
+                feasible[k], conflicts[k] = False, tuple(exc.conflicts)
+    af = np.where(feasible[None, :], alpha, 0.0)
+    # eq. 9 at the optimum from the sums, Σ_s (a2 α² + a1 α) + a0 + r Σ_k w_k |α_s(k) - z_k|
+    e9 = np.sum(a2 * af * af + a1 * af, axis=0) + a0 + r * (w0 @ np.abs(af[kseg] - z[:, None]))
+    e8 = np.zeros(K)
+    peaks = {k: np.zeros(K) for k in ("v", "t", "u", "p")}
+    viol = np.zeros(K, dtype=bool)
+    act_flags = {c.name: np.zeros(K, dtype=bool) for c in cons}
+    rk = actuator.resistance_ohm / kt
+    for tr, wt, parts, seg in per_task:
+        a_s = af[seg]  # (n, K): each sample's segment compliance
+        dq = parts.velocity.at(a_s)
+        tau0 = parts.torque.at(a_s)
+        volt0 = parts.voltage.at(a_s)
+        threshold = 1e-9 * r * (float(np.max(np.abs(tr.velocity_rad_per_s))) + 1e-300)
+        friction = mu * _sign(dq, threshold)
+        tau_f = tau0 + friction
+        power = _power(tau_f, dq, km2)
+        e8 += wt * tr.dt_s * power.sum(axis=0)
+        peak_dq = np.abs(dq).max(axis=0)
+        peaks["v"] = np.maximum(peaks["v"], peak_dq)
+        peaks["t"] = np.maximum(peaks["t"], np.abs(tau_f).max(axis=0))
+        peaks["u"] = np.maximum(peaks["u"], np.abs(volt0 + rk * friction).max(axis=0))
+        peaks["p"] = np.maximum(peaks["p"], power.max(axis=0))
+        peak_of = {"velocity": peak_dq, "torque": np.abs(tau0).max(axis=0), "voltage": np.abs(volt0).max(axis=0)}
+        for con in cons:  # the feasibility check every design passes (friction neglected, as the constraints are)
+            if isinstance(con, ElongationLimit):
+                rows = _elongation_matrix(np.array([tr.torque_nm.min(), tr.torque_nm.max()]), b)
+                val = np.abs(rows @ af).max(axis=0)
+            elif con.part is None:  # the peak current: the friction-free torque over k_t
+                val = np.abs(tau0).max(axis=0) / kt
+            else:
+                val = peak_of[con.part]
+            viol |= feasible & (val > con.bound * (1 + FEASIBILITY_RTOL))
+            act_flags[con.name] |= val >= con.bound * (1 - 1e-6)
+    viol |= feasible & (np.any(af < lower * (1 - FEASIBILITY_RTOL), axis=0) | np.any(af > upper * (1 + FEASIBILITY_RTOL),
+                                                                                    axis=0))
+    if viol.any():
+        k = int(np.argmax(viol))
+        raise RuntimeError(f"design_gear_ratios: the optimum at gear ratio {r[k]:g} violates a constraint (a bug)")
+    nan = lambda a: np.where(feasible, a, np.nan)  # noqa: E731
+    active = [tuple(n for n, f in act_flags.items() if f[k]) if feasible[k] else () for k in range(K)]
+    comp = np.where(feasible[None, :], alpha, np.nan).T
+    return BatchDesigns(r, feasible, conflicts, np.max(comp, axis=1), nan(e9), nan(e8), nan(peaks["v"]),
+                        nan(peaks["t"]), nan(peaks["u"]), nan(peaks["p"]), active, comp, b)

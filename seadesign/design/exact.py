@@ -22,7 +22,7 @@ import numpy as np
 
 from .errors import InfeasibleDesignError, SolverError
 
-__all__ = ["piecewise_quadratic_argmin", "argmin_sorted", "argmin_sorted_batch", "linear_terms",
+__all__ = ["piecewise_quadratic_argmin", "argmin_sorted", "argmin_sorted_batch", "argmin_sorted_ranges", "linear_terms",
            "feasible_interval", "intersect", "solve_linear", "convex_scalar_min"]
 
 
@@ -289,4 +289,63 @@ def argmin_sorted_batch(a2, a1, zs, cum, scale, lo, hi) -> np.ndarray:
         stationary = -(a1 + s_j) / np.where(a2 > 0, 2.0 * a2, 1.0)
     x = np.where(at_kink, zs[jc], np.where(a2 > 0, stationary, np.where(j == k, np.inf, -np.inf)))
     x = np.where(scale > 0, x, free)  # weightless kinks: the smooth part alone (flat: the smallest compliance)
+    return np.minimum(np.maximum(x, lo), hi)
+
+
+def argmin_sorted_ranges(a2, a1, zs, cum, start, count, scale, lo, hi) -> np.ndarray:
+    """:func:`argmin_sorted_batch` where problem ``p`` has its own run of the kinks, ``zs[start_p:start_p + count_p]``.
+
+    For the segments of a nonlinear spring at many gear ratios at once: the kinks sorted by
+    (segment, z) once, each (segment, ratio) problem searching its segment's run, the weights
+    scaled by the ratio.
+
+    Parameters
+    ----------
+    a2, a1 : ndarray, shape (P,)
+        Quadratic and linear coefficients.
+    zs : ndarray, shape (k,)
+        Kinks, increasing within each run [rad/(N·m)].
+    cum : ndarray, shape (k + 1,)
+        ``0`` followed by the cumulative sums of the non-negative weights, in the order of ``zs``.
+    start, count : ndarray of int, shape (P,)
+        Each problem's run.
+    scale : ndarray, shape (P,)
+        Non-negative factor of the weights of each problem [-].
+    lo, hi : ndarray, shape (P,)
+        Feasible intervals.
+
+    Returns
+    -------
+    ndarray, shape (P,)
+        The minimisers (smallest, as :func:`argmin_sorted`).
+    """
+    a2, a1, scale = np.asarray(a2, float), np.asarray(a1, float), np.asarray(scale, float)
+    start, count = np.asarray(start, np.intp), np.asarray(count, np.intp)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        free = np.where(a2 > 0, -a1 / np.where(a2 > 0, 2.0 * a2, 1.0), np.where(a1 >= 0, -np.inf, np.inf))
+    k = zs.shape[0]
+    if k == 0:
+        return np.minimum(np.maximum(free, lo), hi)
+    base = cum[start]
+    total = cum[start + count] - base
+    target = 0.5 * (scale * total - a1)
+    a = np.zeros(a2.shape, np.intp)
+    b = count.copy()
+    for _ in range(int(count.max(initial=0)).bit_length() + 1):
+        open_ = a < b
+        if not open_.any():
+            break
+        mid = (a + b) // 2
+        i = np.minimum(start + mid, k - 1)
+        up = a2 * zs[i] + scale * (cum[i + 1] - base) >= target
+        b = np.where(open_ & up, mid, b)
+        a = np.where(open_ & ~up, mid + 1, a)
+    j = a
+    i = np.minimum(start + j, k - 1)
+    s_j = scale * (2.0 * (cum[start + j] - base) - total)
+    at_kink = (j < count) & (2.0 * a2 * zs[i] + a1 + s_j <= 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        stationary = -(a1 + s_j) / np.where(a2 > 0, 2.0 * a2, 1.0)
+    x = np.where(at_kink, zs[i], np.where(a2 > 0, stationary, np.where(j == count, np.inf, -np.inf)))
+    x = np.where((scale > 0) & (count > 0), x, free)
     return np.minimum(np.maximum(x, lo), hi)

@@ -590,6 +590,18 @@ def _elongation_solve(K, A2, A1, lo, hi, el, lo_names):
     top = alpha
     alpha = alpha.copy()
     ends = (K.s_at(lo, strict=False), K.s_at(top, strict=True))
+    over_p, over_m = gp @ top > e * (1 + _TIGHT), gm @ top > e * (1 + _TIGHT)
+    if over_p != over_m:  # one side over its bound: its coupling alone, the other's multiplier zero if it then holds
+        g, other = (gp, gm) if over_p else (gm, gp)
+        sup = g > 0
+        free = sup & (lo < top)
+        fixed = float(g[sup & ~free] @ lo[sup & ~free])
+        one = alpha.copy()
+        cv = _Curve(K, A2, A1, lo, top, g, np.flatnonzero(free), ends)
+        one[cv.segs] = cv.meet(e - fixed)
+        _take_back(one, g, e, lo)
+        if other @ one <= e * (1 + _TIGHT):  # KKT: this side tight with its multiplier, the other slack with none
+            return one
     sides = []
     for g in (gp, gm):
         sup = g > 0
@@ -603,16 +615,20 @@ def _elongation_solve(K, A2, A1, lo, hi, el, lo_names):
         sides = [(cv, b - g[s0] * alpha[s0]) for (cv, b), g in zip(sides, (gp, gm))]
     for cv, b in sides:
         alpha[cv.segs] = cv.meet(b)
-    # a compliance far below its free value is a difference of nearly equal terms: the rounding of meet() can
-    # leave a coupling over its bound by more than a few ulps. Take the excess back, least squares on the side
     for g in (gp, gm):
-        over = float(g @ alpha) - e
-        if over > 0:
-            movable = (g > 0) & (alpha > lo)
-            if movable.any():
-                gs = g[movable]
-                alpha[movable] = np.maximum(alpha[movable] - over * gs / float(gs @ gs), lo[movable])
+        _take_back(alpha, g, e, lo)
     return alpha
+
+
+def _take_back(alpha, g, e, lo):
+    """A compliance far below its free value is a difference of nearly equal terms: the rounding of meet() can
+    leave a coupling over its bound by more than a few ulps. Take the excess back, least squares on the side."""
+    over = float(g @ alpha) - e
+    if over > 0:
+        movable = (g > 0) & (alpha > lo)
+        if movable.any():
+            gs = g[movable]
+            alpha[movable] = np.maximum(alpha[movable] - over * gs / float(gs @ gs), lo[movable])
 
 
 def _shared_compliance(K, A2, A1, lo, hi, s0, gp0, gm0, sides, el, lo_names):
