@@ -123,7 +123,7 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
     min_compliance_rad_per_nm, max_compliance_rad_per_nm : float, optional
         Compliance bounds [rad/(N·m)].
     segments : int, default 1
-        ``m > 1``: a nonlinear spring of ``m`` segments at every ratio (:func:`_nonlinear`): the
+        ``m > 1``: a nonlinear spring of ``m`` segments at every ratio: the
         segments' problems for all ratios at once, and the exact decomposition solver of
         :mod:`~seadesign.design.separable` for the ratios whose elongation limit binds.
     breakpoints_nm : array_like, optional
