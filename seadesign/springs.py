@@ -14,6 +14,8 @@ the first or last segment.
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -97,6 +99,15 @@ class LinearSpring:
     """
 
     compliance_rad_per_nm: float
+
+    @classmethod
+    def _trusted(cls, compliance_rad_per_nm: float) -> "LinearSpring":
+        """From a solver's compliance (a finite float >= 0, checked here without the general conversions)."""
+        if type(compliance_rad_per_nm) is not float or not 0.0 <= compliance_rad_per_nm < math.inf:
+            return cls(compliance_rad_per_nm)
+        obj = object.__new__(cls)
+        object.__setattr__(obj, "compliance_rad_per_nm", compliance_rad_per_nm)
+        return obj
 
     def __post_init__(self):
         object.__setattr__(

@@ -308,7 +308,7 @@ def design_spring(
             x, table, value, flat = one
             elapsed = time.perf_counter() - t0
             _check_returned(table, x, x, lower, upper, "exact")
-            return SpringDesign(LinearSpring(x), obj.labels, task.weight * value, table, "exact",
+            return SpringDesign(LinearSpring._trusted(x), obj.labels, task.weight * value, table, "exact",
                                 "piecewise-quadratic", "optimal", elapsed, tasks, actuator, not flat)
     problem = DesignProblem(tasks, actuator, segments, breakpoints, scales, aggregate)
 
@@ -349,10 +349,10 @@ def design_spring(
 
 def _check_returned(table, alpha_min, alpha_max, lower, upper, mname):
     """Never return a design that breaks a constraint it was given: :class:`SolverError` otherwise."""
-    bad = violations(table)
     outside = not alpha_min >= lower * (1 - FEASIBILITY_RTOL) or (upper is not None
                                                                 and not alpha_max <= upper * (1 + FEASIBILITY_RTOL))
-    if bad or outside:
+    if outside or not all(v <= b * (1 + FEASIBILITY_RTOL) for v, b in table.values()):
+        bad = violations(table)
         shown = "; ".join(f"{k}: {v:.9g} > {b:.9g}" for k, (v, b) in bad.items()) or "compliance bounds"
         raise SolverError(f"the {mname} solution violates its constraints: {shown}", "infeasible_result")
 

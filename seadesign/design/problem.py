@@ -72,10 +72,13 @@ def as_tasks(traj, weights=None) -> list[Task]:
     weights : sequence of float, optional
         One weight per task (overrides the tasks' own).
     """
-    if weights is None and type(traj) is LoadTrajectory:  # the common call, a validated trajectory
-        task = object.__new__(Task)
-        for field, value in (("trajectory", traj), ("weight", 1.0), ("actuator", None), ("name", traj.label)):
-            object.__setattr__(task, field, value)
+    if weights is None and type(traj) is LoadTrajectory:  # the common call: the trajectory's own task (cached)
+        task = traj.__dict__.get("_task")
+        if task is None:
+            task = object.__new__(Task)
+            for field, value in (("trajectory", traj), ("weight", 1.0), ("actuator", None), ("name", traj.label)):
+                object.__setattr__(task, field, value)
+            object.__setattr__(traj, "_task", task)
         return [task]
     if isinstance(traj, (LoadTrajectory, Task)):
         items = [traj]
