@@ -212,17 +212,19 @@ def solve(traj, actuator, objective, constraints, lower, upper):
     if c > 0:
         a0 += coulomb_w * dt * A.heat_w * S.n + c * S.still_abs_qd
 
-    # every peak limit: one row of offsets and one of slopes over the samples, all limits in one product
+    # every peak limit is a row of offsets and one of slopes over the channels: at a compliance x, the
+    # limits' values are one product (O + x·P) @ X; the rows over the samples only if an interval is needed
     k = len(peak)
-    O = P = None
     if k:
-        OP = A.stacked(tuple(kind for _, kind in peak)) @ S.X  # (2k, n): offsets, then slopes
-        O, P = OP[:k], OP[k:]
+        rows = A.stacked(tuple(kind for _, kind in peak))  # (2k, 5): offsets, then slopes
+        r_off, r_slope = rows[:k], rows[k:]
     # the minimiser on the compliance bounds alone; if it meets every limit it is the optimum
     x, i = _argmin_sorted(a2, a1, S.zs, S.cum_abs_td, lower, math.inf if upper is None else upper, c)
-    at = np.abs(O + P * x).max(axis=1).tolist() if k else []
+    at = np.abs((r_off + x * r_slope) @ S.X).max(axis=1).tolist() if k else []
     if any(v > con.bound for v, (con, _) in zip(at, peak)) or any(
             kind is None and abs(x) * S.tau_peak > con.bound for con, kind in zip(constraints, kinds)):
+        OP = rows @ S.X if k else None
+        O, P = (OP[:k], OP[k:]) if k else (None, None)
         lo, hi = _feasible(constraints, kinds, O, P, S.tau_peak, lower, upper)
         x, i = _argmin_sorted(a2, a1, S.zs, S.cum_abs_td, lo, hi, c)
         at = np.abs(O + P * x).max(axis=1).tolist() if k else []
