@@ -28,8 +28,9 @@ data: $(STAMP)  ## regenerate the simulated bench data set into data/bench (refu
 rerun: $(STAMP)  ## rerun every notebook with PARAMS=file.yml into OUT=runs/NAME
 	$(BIN)/python -m seadesign.book.runner $(PARAMS) --out $(OUT)
 
-benchmark: $(STAMP)
+benchmark: $(STAMP)  ## the design core against the old one, the nonlinear solvers, the report (ratios in one run)
 	$(BIN)/python benchmarks/bench_core.py
+	$(BIN)/python benchmarks/bench_separable.py
 	$(BIN)/python benchmarks/bench_design.py
 
 clean:
