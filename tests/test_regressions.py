@@ -8,7 +8,7 @@ import pytest
 
 import seadesign as sd
 from seadesign import data, energy, model, tasks, thermal
-from seadesign.design import FEASIBILITY_RTOL, SolverError, constraint_values, design_spring
+from seadesign.design import FEASIBILITY_RTOL, InfeasibleDesignError, SolverError, constraint_values, design_spring
 from seadesign.friction import identify_friction
 from seadesign.springs import LinearSpring, PiecewiseLinearSpring
 
@@ -177,3 +177,71 @@ def test_12_errors_name_the_argument(actuator):
     v = np.tile([1.0, -1.0], 50)
     with pytest.raises(ValueError, match="motor_velocity_rad_per_s.*two distinct speeds"):
         identify_friction(np.zeros(100), np.zeros(100), v, 50.0)
+
+
+# ---------------------------------------------------------------------------- found by an adversarial review
+# (the one-pass linear path, the nonlinear gear sweep and the direct QP, against their reference paths)
+def _flat_sinusoid():
+    """The paper's sinusoid without torque: motor velocity does not depend on the compliance."""
+    return sd.LoadTrajectory.sinusoid(1.0, torque_amplitude_nm=0.0)
+
+
+def test_compliance_free_sample_exactly_at_the_bound_is_feasible(actuator):
+    tr = _flat_sinusoid()
+    v = design_spring(tr, actuator).peak_velocity_rad_per_s
+    one = design_spring(tr, actuator, max_velocity_rad_per_s=v)  # the one-pass path
+    general = design_spring([tr, tr], actuator, weights=[1.0, 0.0], max_velocity_rad_per_s=v)  # interval_affine
+    assert one.compliance_rad_per_nm == general.compliance_rad_per_nm == 0.0
+
+
+def test_compliance_free_samples_over_the_bound_name_the_limit(actuator):
+    n = 9
+    z = np.zeros(n)
+    tr = sd.LoadTrajectory(np.arange(n) * 0.1, z, np.full(n, -2e-7), z, z, z, z, periodic=True)
+    for traj, kw in ((tr, {}), ([tr, tr], {"weights": [1.0, 0.0]})):
+        with pytest.raises(InfeasibleDesignError) as exc:
+            design_spring(traj, actuator, max_velocity_rad_per_s=5e-6, **kw)
+        assert exc.value.conflicts == ("max_velocity_rad_per_s (peak)",)
+    flat = _flat_sinusoid()
+    v = design_spring(flat, actuator).peak_velocity_rad_per_s
+    for method in ("exact", "cvxpy"):  # a nonlinear spring too, on both paths
+        with pytest.raises(InfeasibleDesignError) as exc:
+            design_spring(flat, actuator, segments=2, breakpoints_nm=[-1, 0, 1], method=method,
+                          max_velocity_rad_per_s=0.5 * v)
+        assert exc.value.conflicts == ("max_velocity_rad_per_s (peak)",)
+
+
+def test_denormal_coulomb_level_on_the_one_pass_path(actuator):
+    ankle = data.gait("walk_Winter", joint="ankle")
+    act = actuator.replace(coulomb_nm=1e-300)  # warnings are errors here: no overflow
+    one = design_spring(ankle, act)
+    general = design_spring([ankle, ankle], act, weights=[1.0, 0.0])
+    assert one.compliance_rad_per_nm == pytest.approx(general.compliance_rad_per_nm, rel=1e-12)
+
+
+def test_nonlinear_gear_sweep_with_infeasible_ratios_and_bounds(actuator):
+    from seadesign.design.batch import design_gear_ratios
+
+    tr = sd.LoadTrajectory.sinusoid(2.0, torque_amplitude_nm=0.0, sample_rate_hz=40.0)
+    pk = design_spring(tr, actuator).peak_velocity_rad_per_s
+    b = design_gear_ratios(tr, actuator, [50.0, 120.0], segments=2, breakpoints_nm=[-1, 0, 1],
+                           max_velocity_rad_per_s=1.01 * pk, max_elongation_rad=1e-3)  # no warning
+    assert b.feasible.tolist() == [True, False] and b.conflicts[1] == ("max_velocity_rad_per_s (peak)",)
+    with pytest.raises(InfeasibleDesignError) as exc:
+        design_gear_ratios(sd.LoadTrajectory.sinusoid(2.0), actuator, [50.0], segments=2,
+                           min_compliance_rad_per_nm=0.01, max_compliance_rad_per_nm=0.005, max_torque_nm=0.05)
+    assert set(exc.value.conflicts) == {"min_compliance_rad_per_nm", "max_compliance_rad_per_nm"}
+
+
+def test_direct_qp_relative_accuracy_on_a_tiny_energy():
+    n = 12
+    t, z = np.arange(n) * 0.01, np.zeros(n)
+    td = 1e-4 * np.array([0.72, -0.056, 0.96, -0.53, -2.08, 0.78, 0.079, 2.03, -0.36, 1.13, 0.60, 0.72])
+    tdd = 1e-4 * np.array([0, -7.46, 1.13, 0, 0, 0, 3.50, 0, 0, -10.06, -0.52, 0])
+    tr = sd.LoadTrajectory(t, z, z, np.full(n, -1.06e-5), np.full(n, 6.6e-6), td, tdd, periodic=True)
+    act = sd.ActuatorParams.table_i().replace(gear_ratio=7.3)
+    kw = dict(segments=3, max_velocity_rad_per_s=1.0, min_compliance_rad_per_nm=0.001)
+    exact = design_spring(tr, act, **kw).objective_value
+    qp = design_spring(tr, act, method="cvxpy", **kw)
+    assert qp.solver == "CLARABEL (direct QP)"
+    assert qp.objective_value == pytest.approx(exact, rel=1e-6)  # was 1.7e-5 before the QP was normalised

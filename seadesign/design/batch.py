@@ -34,6 +34,7 @@ from ..parameters import ActuatorParams
 from ..springs import PiecewiseLinearSpring, _elongation_matrix
 from .constraints import ElongationLimit, VelocityLimit
 from .core import build_constraints
+from .errors import InfeasibleDesignError, SolverError
 from .exact import argmin_sorted_batch, argmin_sorted_ranges
 from .problem import as_tasks, default_breakpoints
 from .report import FEASIBILITY_RTOL
@@ -85,14 +86,16 @@ class BatchDesigns:
 
 def _interval_columns(slope, offset, bound):
     """Per-column α-interval where ``|slope·α + offset| <= bound`` for every row (see ``interval_affine``)."""
+    still = slope == 0
     with np.errstate(divide="ignore", invalid="ignore"):
         a = (-bound - offset) / slope
         b = (bound - offset) / slope
-        lo, hi = np.max(np.fmin(a, b), axis=0), np.min(np.fmax(a, b), axis=0)
-    still = slope == 0
-    if still.any():  # rows with zero slope: no bound if met, empty otherwise
+        if still.any():  # rows with zero slope: no bound if met (to 1e-12), no compliance at all otherwise
+            a, b = np.where(still, -np.inf, a), np.where(still, np.inf, b)
+        lo, hi = np.max(np.minimum(a, b), axis=0), np.min(np.maximum(a, b), axis=0)
+    if still.any():
         bad = (still & (np.abs(offset) > bound * (1 + 1e-12))).any(axis=0)
-        lo, hi = np.where(bad, np.inf, np.nan_to_num(lo, nan=-np.inf)), np.where(bad, -np.inf, np.nan_to_num(hi, nan=np.inf))
+        lo, hi = np.where(bad, np.inf, lo), np.where(bad, -np.inf, hi)
     return lo, hi
 
 
@@ -152,6 +155,9 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
                              max_voltage_v=max_voltage_v, max_current_a=max_current_a)
     if any(isinstance(con, VelocityLimit) and con.p != math.inf for con in cons):
         raise ValueError("design_gear_ratios supports a peak velocity limit only (velocity_norm='peak')")
+    if upper < lower:  # as design_spring: no compliance at any ratio
+        raise InfeasibleDesignError(f"max_compliance_rad_per_nm={upper!r} is below min_compliance_rad_per_nm={lower!r}",
+                                    ["min_compliance_rad_per_nm", "max_compliance_rad_per_nm"])
     segments = as_int("segments", segments, minimum=1)
     if segments > 1 or breakpoints_nm is not None:
         if breakpoints_nm is None:
@@ -254,9 +260,11 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
                 val = peak_of[con.part]
             viol |= feasible & (val > con.bound * (1 + FEASIBILITY_RTOL))
             act_flags[con.name] |= val >= con.bound * (1 - 1e-6)
-    if viol.any():
+    if viol.any():  # never return a design that breaks a limit it was given
         k = int(np.argmax(viol))
-        raise RuntimeError(f"design_gear_ratios: the optimum at gear ratio {r[k]:g} violates a constraint (a bug)")
+        raise SolverError(f"design_gear_ratios: the optimum at gear ratio {r[k]:g} violates a limit it was given "
+                          "beyond FEASIBILITY_RTOL (rounding at these scales); design that ratio with design_spring",
+                          "infeasible_result")
     nan = lambda a: np.where(feasible, a, np.nan)  # noqa: E731
     active = [tuple(n for n, f in act_flags.items() if f[k]) if feasible[k] else () for k in range(K)]
     return BatchDesigns(r, feasible, conflicts, x, nan(e9), nan(e8), nan(peaks["v"]), nan(peaks["t"]), nan(peaks["u"]),
@@ -352,6 +360,7 @@ def _nonlinear(tasks, actuator, r, cons, lower, upper, b) -> BatchDesigns:
     zs, ws, ss = [], [], []
     gp, gm = np.zeros(m), np.zeros(m)
     elong = next((c for c in cons if isinstance(c, ElongationLimit)), None)
+    flat_bad = np.zeros((len(cons), K), dtype=bool)  # a limit that a compliance-free sample breaks, per ratio
     per_task = []
     for t in tasks:
         tr, wt = t.trajectory, t.weight
@@ -394,8 +403,10 @@ def _nonlinear(tasks, actuator, r, cons, lower, upper, b) -> BatchDesigns:
             flat = sl == 0
             if flat.any():  # a sample that does not depend on the compliance: no bound, or no compliance at all
                 ok = np.abs(off) <= bound * (1 + 1e-12)
-                lo_i = np.where(flat, np.where(ok, -np.inf, np.inf), lo_i)
-                hi_i = np.where(flat, np.where(ok, np.inf, -np.inf), hi_i)
+                lo_i = np.where(flat, -np.inf, lo_i)
+                hi_i = np.where(flat, np.inf, hi_i)
+                hopeless = (flat & ~ok).any(axis=0)  # named alone, as design_spring names it
+                flat_bad[k] |= hopeless
             seg_lo = _segment_reduce(lo_i, order, starts, full, m, np.maximum, -np.inf)
             seg_hi = _segment_reduce(hi_i, order, starts, full, m, np.minimum, np.inf)
             up, dn = seg_lo > lo, seg_hi < hi
@@ -414,18 +425,22 @@ def _nonlinear(tasks, actuator, r, cons, lower, upper, b) -> BatchDesigns:
     cnt = np.bincount(kseg, minlength=m)
     kstart = np.cumsum(cnt) - cnt
     cum = np.concatenate(([0.0], np.cumsum(w0)))
-    box_ok = np.all(lo <= hi * (1 + 1e-12) + 1e-15, axis=0)
+    hopeless = flat_bad.any(axis=0)
+    box_ok = np.all(lo <= hi * (1 + 1e-12) + 1e-15, axis=0) & ~hopeless
     hi_c = np.maximum(lo, hi)
     alpha = argmin_sorted_ranges(a2.ravel(), a1.ravel(), z, cum, np.repeat(kstart, K), np.repeat(cnt, K),
                                  np.tile(r, m), lo.ravel(), hi_c.ravel()).reshape(m, K)
     feasible = box_ok.copy()
     conflicts = [()] * K
-    bad_cols = np.flatnonzero(~box_ok)
+    bad_cols = np.flatnonzero(~box_ok & ~hopeless)
+    for k in np.flatnonzero(hopeless):
+        conflicts[k] = (cons[int(np.argmax(flat_bad[:, k]))].name,)
     if bad_cols.size:  # the first empty segment of each infeasible ratio names its two limits
         s_bad = np.argmax(lo[:, bad_cols] > hi[:, bad_cols] * (1 + 1e-12) + 1e-15, axis=0)
         for k, i, j in zip(bad_cols.tolist(), lo_by[s_bad, bad_cols].tolist(), hi_by[s_bad, bad_cols].tolist()):
             conflicts[k] = tuple(dict.fromkeys((names[i], names[j])))
     if elong is not None:
+        alpha = np.where(box_ok[None, :], alpha, 0.0)  # the infeasible ratios' boxes may be infinite
         over = box_ok & ((gp @ alpha > elong.bound * (1 + 1e-12)) | (gm @ alpha > elong.bound * (1 + 1e-12)))
         el = Elongation(gp, gm, elong.bound, elong.name)
         lo_names, hi_names = np.array(names, dtype=object)[lo_by], np.array(names, dtype=object)[hi_by]
@@ -482,9 +497,11 @@ def _nonlinear(tasks, actuator, r, cons, lower, upper, b) -> BatchDesigns:
             act_flags[con.name] |= val >= con.bound * (1 - 1e-6)
     viol |= feasible & (np.any(af < lower * (1 - FEASIBILITY_RTOL), axis=0) | np.any(af > upper * (1 + FEASIBILITY_RTOL),
                                                                                     axis=0))
-    if viol.any():
+    if viol.any():  # never return a design that breaks a limit it was given
         k = int(np.argmax(viol))
-        raise RuntimeError(f"design_gear_ratios: the optimum at gear ratio {r[k]:g} violates a constraint (a bug)")
+        raise SolverError(f"design_gear_ratios: the optimum at gear ratio {r[k]:g} violates a limit it was given "
+                          "beyond FEASIBILITY_RTOL (rounding at these scales); design that ratio with design_spring",
+                          "infeasible_result")
     nan = lambda a: np.where(feasible, a, np.nan)  # noqa: E731
     active = [tuple(n for n, f in act_flags.items() if f[k]) if feasible[k] else () for k in range(K)]
     comp = np.where(feasible[None, :], alpha, np.nan).T

@@ -43,17 +43,18 @@ def interval_affine(slope, offset, bound):
     bound : float
         Bound on its magnitude (rad/s, N·m, V or rad, as the constraint).
     """
+    slope, offset = np.asarray(slope, dtype=float), np.asarray(offset, dtype=float)
+    still = slope == 0
+    if still.any():  # samples that do not depend on the compliance: met at every α (to 1e-12) or at none
+        if np.any(np.abs(offset[still]) > bound * (1 + 1e-12)):
+            return np.inf, -np.inf
+        slope, offset = slope[~still], offset[~still]
+        if not slope.size:
+            return -np.inf, np.inf
     with np.errstate(divide="ignore", invalid="ignore"):
         a = (-bound - offset) / slope
         b = (bound - offset) / slope
-    lo, hi = float(np.max(np.fmin(a, b))), float(np.min(np.fmax(a, b)))
-    if np.isnan(lo) or np.isnan(hi):  # 0/0: a zero-slope sample exactly at the bound
-        ok = np.abs(offset) <= bound * (1 + 1e-12)
-        keep = slope != 0
-        if not np.all(ok[~keep]):
-            return np.inf, -np.inf
-        return interval_affine(slope[keep], offset[keep], bound) if np.any(keep) else (-np.inf, np.inf)
-    return lo, hi
+    return float(np.max(np.minimum(a, b))), float(np.min(np.maximum(a, b)))
 
 
 def interval_norm(slope, offset, bound, p):
@@ -188,7 +189,13 @@ class Constraint:
         if sc.segment is None:
             return [cp.abs(part.offset / self.bound + cp.multiply(part.slope / self.bound, alpha)) <= 1.0]
         # the per-sample bounds of a nonlinear spring collapse exactly to one interval per segment
-        lo, hi = self.segment_box(sc, alpha.shape[0])  # lo > hi somewhere makes this group infeasible
+        lo, hi = self.segment_box(sc, alpha.shape[0])
+        empty = np.flatnonzero(lo > hi)
+        if empty.size:  # this limit alone leaves a segment no compliance (e.g. a compliance-free sample over it)
+            from .errors import InfeasibleDesignError
+
+            raise InfeasibleDesignError(f"{self.name}={self.bound:g} cannot be met by any compliance of segment "
+                                        f"{int(empty[0])}", [self.name])
         out = []
         if np.any(np.isfinite(lo)):
             k = np.flatnonzero(np.isfinite(lo))

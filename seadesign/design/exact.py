@@ -75,9 +75,9 @@ def _argmin_sorted(a2, a1, zs, cum, lo, hi, scale):
         total = float(cum[k])
         # first kink where the subgradient's upper end reaches 0 (k: none)
         q, t = a2 / scale, a1 / scale
-        if math.isfinite(q) and math.isfinite(t):  # (a2/s) z_j + W_{j+1}: one operation fewer, same order
+        if scale >= 1e-200 and abs(q) < 1e200 and math.isfinite(t):  # (a2/s) z_j + W_{j+1}: one operation fewer
             j = int(np.searchsorted(q * zs + cum[1:], 0.5 * (total - t), side="left"))
-        else:  # a weight scale so small that a2/s overflows
+        else:  # a weight scale so small that a2/s (or its products with the kinks) would overflow
             j = int(np.searchsorted(a2 * zs + scale * cum[1:], 0.5 * (scale * total - a1), side="left"))
         s_j = scale * (2.0 * float(cum[j]) - total)  # Σ w sign(α - z) on the piece left of kink j
         if j < k and 2.0 * a2 * float(zs[j]) + a1 + s_j <= 0.0:

@@ -144,6 +144,7 @@ def _feasible(constraints, kinds, O, P, tau_peak, lower, upper):
         with np.errstate(divide="ignore", invalid="ignore"):
             ea, eb = (-bc - O) / P, (bc - O) / P
         lo_k, hi_k = np.fmin(ea, eb).max(axis=1), np.fmax(ea, eb).min(axis=1)
+        flat = (P == 0).any(axis=1)
     intervals = []
     j = 0
     for con, kind in zip(constraints, kinds):
@@ -152,7 +153,7 @@ def _feasible(constraints, kinds, O, P, tau_peak, lower, upper):
             intervals.append((con, -half, half))
             continue
         lo_c, hi_c = float(lo_k[j]), float(hi_k[j])
-        if math.isnan(lo_c) or math.isnan(hi_c):  # 0/0: a zero-slope sample exactly at the bound
+        if flat[j]:  # samples that do not depend on the compliance: the careful version
             lo_c, hi_c = interval_affine(P[j], O[j], con.bound)
         intervals.append((con, lo_c, hi_c))
         j += 1

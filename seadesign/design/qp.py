@@ -136,9 +136,14 @@ def solve_once(problem, objective, constraints, lower, upper):
     vals = np.concatenate([slopes * scale, -np.ones(n_epi), np.ones(up.size), -np.ones(m), g[gi, gj]])
     A = sparse.csc_matrix((vals, (rows, cols)), shape=(r2 + g.shape[0], 2 * m))
     b = np.concatenate([-icpt, hi[up] / scale, -lo / scale, np.ones(g.shape[0])])
-    diag = np.concatenate([2.0 * a2 * scale * scale, np.zeros(m)])
+    # the objective in units of its own compliance-dependent size, so that the solver's tolerances are relative
+    # to it (an energy whose compliance-dependent part is tiny would otherwise sit below the absolute gap)
+    size = float(np.sum(np.abs(2.0 * a2 * scale * scale) + np.abs(a1 * scale)) + np.sum(np.abs(slopes * scale))
+                 + np.sum(np.abs(icpt))) / max(m, 1)
+    size = size if size > 0 and math.isfinite(size) else 1.0
+    diag = np.concatenate([2.0 * a2 * scale * scale, np.zeros(m)]) / size
     P = sparse.csc_matrix((diag, (np.arange(2 * m), np.arange(2 * m))), shape=(2 * m, 2 * m))
-    q = np.concatenate([a1 * scale, np.ones(m)])
+    q = np.concatenate([a1 * scale, np.ones(m)]) / size
 
     settings = clarabel.DefaultSettings()
     settings.verbose = False
