@@ -120,6 +120,8 @@ def build_constraints(actuator: ActuatorParams, **limits) -> list:
 
 
 def _scales(compliance_tolerance) -> list:
+    if type(compliance_tolerance) is float and compliance_tolerance == 0.0:
+        return [1.0]
     tol = as_nonnegative("compliance_tolerance", compliance_tolerance)
     if tol >= 1:
         raise ValueError(f"compliance_tolerance must be below 1, got {tol!r}")

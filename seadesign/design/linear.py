@@ -49,7 +49,7 @@ class _Sums:
     """What a linear design needs of one trajectory, whatever the actuator (computed once per trajectory)."""
 
     __slots__ = ("X", "gram", "gram_flat", "dt", "zs", "z_order", "abs_td", "cum_abs_td", "cum_abs_tdz",
-                 "still_abs_qd", "tau_peak", "moving", "n")
+                 "total_abs_td", "total_abs_tdz", "still_abs_qd", "tau_peak", "moving", "n")
 
     def __init__(self, traj):
         X = traj._block[2:]
@@ -69,6 +69,7 @@ class _Sums:
         self.cum_abs_td = np.concatenate(([0.0], np.cumsum(abs_td)))
         # |τ̇_l| z = sign(τ̇_l) q̇_l, accumulated in the same order
         self.cum_abs_tdz = np.concatenate(([0.0], np.cumsum((np.sign(td[moving]) * qd[moving])[order])))
+        self.total_abs_td, self.total_abs_tdz = float(self.cum_abs_td[-1]), float(self.cum_abs_tdz[-1])
         self.still_abs_qd = float(np.abs(qd[~moving]).sum())
         tau = X[_TAU]
         self.tau_peak = max(-float(tau.min()), float(tau.max()))
@@ -160,6 +161,15 @@ def _feasible(constraints, kinds, O, P, tau_peak, lower, upper):
     return intersect(intervals, lower, upper)
 
 
+def _values(x, constraints, kinds, peaks, tau_peak):
+    """``name -> (value, bound)`` of every limit at compliance ``x`` (``peaks``: the peak limits' values, in order)."""
+    table = {}
+    it = iter(peaks)
+    for con, kind in zip(constraints, kinds):
+        table[con.name] = (abs(x) * tau_peak if kind is None else next(it), con.bound)
+    return table
+
+
 def solve(traj, actuator, objective, constraints, lower, upper):
     """Design a linear spring for one task in one pass, or None when this path does not apply.
 
@@ -221,27 +231,19 @@ def solve(traj, actuator, objective, constraints, lower, upper):
         r_off, r_slope = rows[:k], rows[k:]
     # the minimiser on the compliance bounds alone; if it meets every limit it is the optimum
     x, i = _argmin_sorted(a2, a1, S.zs, S.cum_abs_td, lower, math.inf if upper is None else upper, c)
-    at = np.abs((r_off + x * r_slope) @ S.X).max(axis=1).tolist() if k else []
-    if any(v > con.bound for v, (con, _) in zip(at, peak)) or any(
-            kind is None and abs(x) * S.tau_peak > con.bound for con, kind in zip(constraints, kinds)):
+    table = _values(x, constraints, kinds, np.abs((r_off + x * r_slope) @ S.X).max(axis=1).tolist() if k else (),
+                    S.tau_peak)
+    if not all(v <= b for v, b in table.values()):
         OP = rows @ S.X if k else None
         O, P = (OP[:k], OP[k:]) if k else (None, None)
         lo, hi = _feasible(constraints, kinds, O, P, S.tau_peak, lower, upper)
         x, i = _argmin_sorted(a2, a1, S.zs, S.cum_abs_td, lo, hi, c)
-        at = np.abs(O + P * x).max(axis=1).tolist() if k else []
+        table = _values(x, constraints, kinds, np.abs(O + P * x).max(axis=1).tolist() if k else (), S.tau_peak)
     value = a2 * x * x + a1 * x + a0
     if c > 0:  # Σ_i |q̇_l,i - τ̇_l,i x| = Σ |τ̇_l,i||x - z_i| (moving samples) + Σ |q̇_l,i| (still ones)
         if i is None:  # the minimiser was clipped to a bound: count the kinks below it
             i = int(np.searchsorted(S.zs, x))
-        below, below_z = float(S.cum_abs_td[i]), float(S.cum_abs_tdz[i])
-        value += c * (x * (2.0 * below - float(S.cum_abs_td[-1])) - (2.0 * below_z - float(S.cum_abs_tdz[-1])))
+        cum, cumz = S.cum_abs_td, S.cum_abs_tdz
+        value += c * (x * (2.0 * float(cum[i]) - S.total_abs_td) - (2.0 * float(cumz[i]) - S.total_abs_tdz))
     flat = not S.moving and not np.any(A.slopes[1] @ S.X)  # no torque rate and no γ1: nothing depends on α
-    table = {}
-    j = 0
-    for con, kind in zip(constraints, kinds):
-        if kind is None:
-            table[con.name] = (abs(x) * S.tau_peak, con.bound)
-        else:
-            table[con.name] = (at[j], con.bound)
-            j += 1
     return x, table, float(value), flat
