@@ -32,7 +32,7 @@ from .._checks import MAX_MAGNITUDE, as_array, as_int, as_nonnegative, as_positi
 from ..model import _power, _sign, motor_affine  # the package-internal (unchecked) kernels of eqs. 1 and 8
 from ..parameters import ActuatorParams
 from ..springs import PiecewiseLinearSpring, _elongation_matrix
-from .constraints import ElongationLimit, VelocityLimit
+from .constraints import ElongationLimit, VelocityLimit, sample_intervals
 from .core import build_constraints
 from .errors import InfeasibleDesignError, SolverError
 from .exact import argmin_sorted_batch, argmin_sorted_ranges
@@ -85,18 +85,9 @@ class BatchDesigns:
 
 
 def _interval_columns(slope, offset, bound):
-    """Per-column α-interval where ``|slope·α + offset| <= bound`` for every row (see ``interval_affine``)."""
-    still = slope == 0
-    with np.errstate(divide="ignore", invalid="ignore"):
-        a = (-bound - offset) / slope
-        b = (bound - offset) / slope
-        if still.any():  # rows with zero slope: no bound if met (to 1e-12), no compliance at all otherwise
-            a, b = np.where(still, -np.inf, a), np.where(still, np.inf, b)
-        lo, hi = np.max(np.minimum(a, b), axis=0), np.min(np.maximum(a, b), axis=0)
-    if still.any():
-        bad = (still & (np.abs(offset) > bound * (1 + 1e-12))).any(axis=0)
-        lo, hi = np.where(bad, np.inf, lo), np.where(bad, -np.inf, hi)
-    return lo, hi
+    """Per-column α-interval where ``|slope·α + offset| <= bound`` for every row (:func:`sample_intervals`)."""
+    lo, hi = sample_intervals(slope, offset, bound)
+    return np.max(lo, axis=0), np.min(hi, axis=0)
 
 
 def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=None, max_velocity_rad_per_s=None,
@@ -396,17 +387,10 @@ def _nonlinear(tasks, actuator, r, cons, lower, upper, b) -> BatchDesigns:
             if not _per_sample(con):
                 continue
             part = con.sample_bounds(sc)
-            sl, off, bound = part.slope, part.offset, con.bound
-            with np.errstate(divide="ignore", invalid="ignore"):
-                x1, x2 = (-bound - off) / sl, (bound - off) / sl
-            lo_i, hi_i = np.fmin(x1, x2), np.fmax(x1, x2)
-            flat = sl == 0
-            if flat.any():  # a sample that does not depend on the compliance: no bound, or no compliance at all
-                ok = np.abs(off) <= bound * (1 + 1e-12)
-                lo_i = np.where(flat, -np.inf, lo_i)
-                hi_i = np.where(flat, np.inf, hi_i)
-                hopeless = (flat & ~ok).any(axis=0)  # named alone, as design_spring names it
-                flat_bad[k] |= hopeless
+            lo_i, hi_i = sample_intervals(part.slope, part.offset, con.bound)
+            # a compliance-free sample over the bound (an empty interval from below) is named alone, as
+            # design_spring names it
+            flat_bad[k] |= (lo_i == np.inf).any(axis=0)
             seg_lo = _segment_reduce(lo_i, order, starts, full, m, np.maximum, -np.inf)
             seg_hi = _segment_reduce(hi_i, order, starts, full, m, np.minimum, np.inf)
             up, dn = seg_lo > lo, seg_hi < hi

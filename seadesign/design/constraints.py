@@ -25,14 +25,43 @@ import numpy as np
 
 
 __all__ = ["Constraint", "VelocityLimit", "TorqueLimit", "VoltageLimit", "ElongationLimit", "PowerBound",
-           "interval_affine", "interval_norm"]
+           "sample_intervals", "interval_affine", "interval_norm"]
+
+
+def sample_intervals(slope, offset, bound):
+    """Per sample, the α-interval where ``|slope·α + offset| <= bound``: ``(lo, hi)`` arrays (broadcast shapes).
+
+    A sample with zero slope does not depend on the compliance: ``(-inf, inf)`` if it meets the
+    bound (to 1e-12 relative), the empty ``(inf, -inf)`` otherwise. Every interval computation of
+    the design core (one spring, a column per gear ratio, a segment per compliance) reduces these.
+
+    Parameters
+    ----------
+    slope : ndarray
+        Per-sample slope of the bounded quantity in the compliance [unit of bound per rad/(N·m)].
+    offset : ndarray
+        Per-sample value of the bounded quantity at zero compliance [unit of bound].
+    bound : float or ndarray
+        Bound on its magnitude (rad/s, N·m, V or rad, as the constraint); broadcasts.
+    """
+    slope, offset = np.asarray(slope, dtype=float), np.asarray(offset, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a = (-bound - offset) / slope
+        b = (bound - offset) / slope
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    still = slope == 0
+    if still.any():
+        ok = np.abs(offset) <= bound * (1 + 1e-12)
+        lo = np.where(still, np.where(ok, -np.inf, np.inf), lo)
+        hi = np.where(still, np.where(ok, np.inf, -np.inf), hi)
+    return lo, hi
 
 
 def interval_affine(slope, offset, bound):
     """α-interval where ``|slope·α + offset| <= bound`` for every sample (α real); empty as ``(inf, -inf)``.
 
-    A sample with zero slope gives ±inf ends: no bound if it meets the bound at
-    every α, an empty interval if it meets it at none.
+    The intersection of :func:`sample_intervals`: a sample with zero slope gives no bound if
+    it meets the bound at every α, an empty interval if it meets it at none.
 
     Parameters
     ----------
@@ -43,18 +72,10 @@ def interval_affine(slope, offset, bound):
     bound : float
         Bound on its magnitude (rad/s, N·m, V or rad, as the constraint).
     """
-    slope, offset = np.asarray(slope, dtype=float), np.asarray(offset, dtype=float)
-    still = slope == 0
-    if still.any():  # samples that do not depend on the compliance: met at every α (to 1e-12) or at none
-        if np.any(np.abs(offset[still]) > bound * (1 + 1e-12)):
-            return np.inf, -np.inf
-        slope, offset = slope[~still], offset[~still]
-        if not slope.size:
-            return -np.inf, np.inf
-    with np.errstate(divide="ignore", invalid="ignore"):
-        a = (-bound - offset) / slope
-        b = (bound - offset) / slope
-    return float(np.max(np.minimum(a, b))), float(np.min(np.maximum(a, b)))
+    lo, hi = sample_intervals(slope, offset, bound)
+    if not lo.size:
+        return -np.inf, np.inf
+    return float(np.max(lo)), float(np.min(hi))
 
 
 def interval_norm(slope, offset, bound, p):

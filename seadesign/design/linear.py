@@ -35,7 +35,7 @@ import numpy as np
 
 from ..energy import _coulomb_weights, eq9_quadratic_sums
 from ..model import affine_rows
-from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLimit, interval_affine
+from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLimit, sample_intervals
 from .exact import _argmin_sorted, intersect
 from .objectives import Energy
 
@@ -142,10 +142,8 @@ def _feasible(constraints, kinds, O, P, tau_peak, lower, upper):
     """The compliance interval that meets every limit (peak rows ``O + P α``, elongation), or the error."""
     if O is not None and O.shape[0]:
         bc = np.array([con.bound for con, kind in zip(constraints, kinds) if kind is not None])[:, None]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            ea, eb = (-bc - O) / P, (bc - O) / P
-        lo_k, hi_k = np.fmin(ea, eb).max(axis=1), np.fmax(ea, eb).min(axis=1)
-        flat = (P == 0).any(axis=1)
+        lo_i, hi_i = sample_intervals(P, O, bc)
+        lo_k, hi_k = lo_i.max(axis=1), hi_i.min(axis=1)
     intervals = []
     j = 0
     for con, kind in zip(constraints, kinds):
@@ -153,10 +151,7 @@ def _feasible(constraints, kinds, O, P, tau_peak, lower, upper):
             half = con.bound / tau_peak if tau_peak > 0 else math.inf
             intervals.append((con, -half, half))
             continue
-        lo_c, hi_c = float(lo_k[j]), float(hi_k[j])
-        if flat[j]:  # samples that do not depend on the compliance: the careful version
-            lo_c, hi_c = interval_affine(P[j], O[j], con.bound)
-        intervals.append((con, lo_c, hi_c))
+        intervals.append((con, float(lo_k[j]), float(hi_k[j])))
         j += 1
     return intersect(intervals, lower, upper)
 

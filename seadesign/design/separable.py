@@ -99,7 +99,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLimit
+from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLimit, sample_intervals
 from .drive_limits import CurrentLimit, RmsCurrentLimit, current_parts
 from .errors import InfeasibleDesignError, SolverError
 
@@ -301,16 +301,10 @@ def _box(problem, cons, lower, upper):
                 groups[key] = (np.argsort(sc.segment.astype(small), kind="stable"), (np.cumsum(cnt) - cnt)[full], full)
             order, starts, full = groups[key]
             part = con.sample_bounds(sc)
-            sl, off = part.slope, part.offset
-            with np.errstate(divide="ignore", invalid="ignore"):
-                x1, x2 = (-b - off) / sl, (b - off) / sl
-            lo_i, hi_i = np.fmin(x1, x2), np.fmax(x1, x2)
-            flat = sl == 0
-            if flat.any():  # samples that do not depend on the compliance
-                if np.any(np.abs(off[flat]) > b * (1 + 1e-12)):
-                    raise InfeasibleDesignError(f"{con.name}={b:g} cannot be met by any compliance (a sample whose "
-                                                "value does not depend on the compliance exceeds it)", [con.name])
-                lo_i[flat], hi_i[flat] = -math.inf, math.inf
+            lo_i, hi_i = sample_intervals(part.slope, part.offset, b)
+            if np.any(lo_i == math.inf):  # a sample that does not depend on the compliance exceeds the bound
+                raise InfeasibleDesignError(f"{con.name}={b:g} cannot be met by any compliance (a sample whose "
+                                            "value does not depend on the compliance exceeds it)", [con.name])
             seg_lo = np.maximum.reduceat(lo_i[order], starts)
             seg_hi = np.minimum.reduceat(hi_i[order], starts)
             up = np.zeros(m, bool)
