@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._checks import MAX_MAGNITUDE, as_array, as_int, as_nonnegative, as_positive
+from ..energy import _coulomb_weights, eq9_quadratic_sums
 from ..model import _power, _sign, motor_affine  # the package-internal (unchecked) kernels of eqs. 1 and 8
 from ..parameters import ActuatorParams
 from ..springs import PiecewiseLinearSpring, _elongation_matrix
@@ -161,8 +162,8 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
             return _nonlinear(tasks, actuator, r, cons, lower, upper, b)
     K = r.size
     km2 = actuator.motor_constant_nm_per_sqrt_w ** 2
-    mu, bm = actuator.coulomb_nm, actuator.viscous_nm_s_per_rad
-    c_abs = mu * (1.0 + 2.0 * bm / km2)
+    bm = actuator.viscous_nm_s_per_rad
+    c_abs, heat = _coulomb_weights(actuator.coulomb_nm, actuator.replace(gear_ratio=1.0), km2)  # eq. 9's: r·c_abs
     a2 = np.zeros(K)
     a1 = np.zeros(K)
     a0 = np.zeros(K)
@@ -179,12 +180,13 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
         v, tau = parts.velocity, parts.torque
         dt = tr.dt_s
         f = wt * dt
-        a2 += f * (np.einsum("ik,ik->k", tau.slope, tau.slope) / km2 + bm * np.einsum("ik,ik->k", v.slope, v.slope))
-        a1 += f * (2.0 * np.einsum("ik,ik->k", tau.slope, tau.offset) / km2
-                   + 2.0 * bm * np.einsum("ik,ik->k", v.slope, v.offset))
-        a0 += f * (np.einsum("ik,ik->k", tau.offset, tau.offset) / km2 + tr.n_samples * mu**2 / km2
-                   - float(tr.torque_nm @ tr.velocity_rad_per_s) / actuator.gear_efficiency + bm * np.einsum("ik,ik->k", v.offset, v.offset))
         td, qd = tr.torque_rate_nm_per_s, tr.velocity_rad_per_s
+        # eq. 9's smooth part, one sum per ratio (friction-free eq. 1 is γ1 α + γ2 column by column)
+        s2, s1, s0 = eq9_quadratic_sums(_column_dot, tau.slope, tau.offset, qd, td,
+                                        float(tr.torque_nm @ qd) / actuator.gear_efficiency, dt, km2, bm * r * r)
+        a2 += wt * s2
+        a1 += wt * s1
+        a0 += wt * s0 + f * tr.n_samples * heat
         moving = td != 0
         if c_abs > 0:  # kinks where the motor rests, weights r·f·c_abs|τ̇_l| (eq. 7's slope is -r τ̇_l)
             zs.append(qd[moving] / td[moving])
@@ -219,17 +221,57 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
     # Σ r w|x - z| from the cumulative sums: the kinks below x count x - z, the others z - x
     i = np.searchsorted(z, xf)
     e9 = a2 * xf**2 + a1 * xf + a0 + r * (xf * (2.0 * cum[i] - cum[-1]) - (2.0 * cwz[i] - cwz[-1]))
+    states = [(tr, wt, parts, xf, np.abs(xf) * max(abs(float(tr.torque_nm.min())), abs(float(tr.torque_nm.max()))))
+              for tr, wt, parts in per_task]
+    return _checked(states, cons, actuator, r, feasible, conflicts, x, e9, np.zeros(K, dtype=bool))
+
+
+def _column_dot(u, v):
+    """Sum over the samples of ``u * v``: per column for ``(n, K)`` arrays, a number for ``(n,)`` ones."""
+    return np.einsum("i...,i...->...", u, v)
+
+
+def _checked(states, cons, actuator, r, feasible, conflicts, compliance, e9, outside, **extra) -> BatchDesigns:
+    """Eqs. 7, 1 (with friction), 5 and 8 at each column's optimum, the check every design passes, the result.
+
+    Parameters
+    ----------
+    states : list of tuple
+        Per task ``(trajectory, weight, motor-affine parts (n, K), compliance per sample (K,) or (n, K),
+        peak elongation per ratio (K,))``.
+    cons : list of Constraint
+        The limits, checked with friction neglected as they are stated.
+    actuator : ActuatorParams
+        Motor and transmission (its ratio replaced by ``r``).
+    r : ndarray, shape (K,)
+        Gear ratios.
+    feasible : ndarray of bool, shape (K,)
+        Which ratios have a design.
+    conflicts : list
+        The conflicts of the others.
+    compliance : ndarray, shape (K,)
+        The reported compliance.
+    e9 : ndarray, shape (K,)
+        Eq. 9 at the optimum [J].
+    outside : ndarray of bool, shape (K,)
+        Ratios whose compliances leave their bounds.
+    **extra
+        Further fields of :class:`BatchDesigns`.
+    """
+    K = r.size
+    km2 = actuator.motor_constant_nm_per_sqrt_w ** 2
+    mu, kt = actuator.coulomb_nm, actuator.torque_constant_nm_per_a
+    rk = actuator.resistance_ohm / kt
     e8 = np.zeros(K)
     peaks = {k: np.zeros(K) for k in ("v", "t", "u", "p")}
-    viol = np.zeros(K, dtype=bool)
+    viol = feasible & outside
     act_flags = {c.name: np.zeros(K, dtype=bool) for c in cons}
-    rk = actuator.resistance_ohm / actuator.torque_constant_nm_per_a
-    for tr, wt, parts in per_task:
+    for tr, wt, parts, a_s, elongation in states:
         # eqs. 7, 1 and 5 at each column's optimum from the affine parts; then the Coulomb term of eq. 1 (with
         # the package's sign convention) for the exact energy of eq. 8 and the peaks
-        dq = parts.velocity.at(xf)
-        tau0 = parts.torque.at(xf)
-        volt0 = parts.voltage.at(xf)
+        dq = parts.velocity.at(a_s)
+        tau0 = parts.torque.at(a_s)
+        volt0 = parts.voltage.at(a_s)
         threshold = 1e-9 * r * (float(np.max(np.abs(tr.velocity_rad_per_s))) + 1e-300)
         friction = mu * _sign(dq, threshold)
         tau_f = tau0 + friction
@@ -240,13 +282,13 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
         peaks["t"] = np.maximum(peaks["t"], np.abs(tau_f).max(axis=0))
         peaks["u"] = np.maximum(peaks["u"], np.abs(volt0 + rk * friction).max(axis=0))
         peaks["p"] = np.maximum(peaks["p"], power.max(axis=0))
-        ext = max(abs(float(tr.torque_nm.min())), abs(float(tr.torque_nm.max())))
-        peak_of = {"velocity": peak_dq, "torque": np.abs(tau0).max(axis=0), "voltage": np.abs(volt0).max(axis=0)}
+        peak_tau0 = np.abs(tau0).max(axis=0)
+        peak_of = {"velocity": peak_dq, "torque": peak_tau0, "voltage": np.abs(volt0).max(axis=0)}
         for con in cons:  # the feasibility check every design passes (friction neglected, as the constraints are)
             if isinstance(con, ElongationLimit):
-                val = np.abs(xf) * ext
+                val = elongation
             elif con.part is None:  # the peak current: the friction-free torque over k_t
-                val = np.abs(tau0).max(axis=0) / actuator.torque_constant_nm_per_a
+                val = peak_tau0 / kt
             else:
                 val = peak_of[con.part]
             viol |= feasible & (val > con.bound * (1 + FEASIBILITY_RTOL))
@@ -258,8 +300,8 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
                           "infeasible_result")
     nan = lambda a: np.where(feasible, a, np.nan)  # noqa: E731
     active = [tuple(n for n, f in act_flags.items() if f[k]) if feasible[k] else () for k in range(K)]
-    return BatchDesigns(r, feasible, conflicts, x, nan(e9), nan(e8), nan(peaks["v"]), nan(peaks["t"]), nan(peaks["u"]),
-                        nan(peaks["p"]), active)
+    return BatchDesigns(r, feasible, conflicts, compliance, nan(e9), nan(e8), nan(peaks["v"]), nan(peaks["t"]),
+                        nan(peaks["u"]), nan(peaks["p"]), active, **extra)
 
 
 def _segment_reduce(values, order, starts, full, m, ufunc, empty):
@@ -336,13 +378,12 @@ def _nonlinear(tasks, actuator, r, cons, lower, upper, b) -> BatchDesigns:
     pairs at once (:func:`~seadesign.design.exact.argmin_sorted_ranges`); where the box optimum
     breaks the elongation limit, the exact solver runs for that ratio.
     """
-    from ..energy import _coulomb_weights, eq9_quadratic_sums
     from .separable import Elongation, solve_arrays, _per_sample
     from .errors import InfeasibleDesignError
 
     K, m = r.size, b.size - 1
     km2 = actuator.motor_constant_nm_per_sqrt_w ** 2
-    mu, bm, kt = actuator.coulomb_nm, actuator.viscous_nm_s_per_rad, actuator.torque_constant_nm_per_a
+    mu, bm = actuator.coulomb_nm, actuator.viscous_nm_s_per_rad
     c1, heat = _coulomb_weights(mu, actuator.replace(gear_ratio=1.0), km2)  # c_abs = r·c1
     names = ["min_compliance_rad_per_nm", "max_compliance_rad_per_nm"] + [c.name for c in cons]
     lo, hi = np.full((m, K), lower), np.full((m, K), upper)
@@ -448,46 +489,11 @@ def _nonlinear(tasks, actuator, r, cons, lower, upper, b) -> BatchDesigns:
     af = np.where(feasible[None, :], alpha, 0.0)
     # eq. 9 at the optimum from the sums, Σ_s (a2 α² + a1 α) + a0 + r Σ_k w_k |α_s(k) - z_k|
     e9 = np.sum(a2 * af * af + a1 * af, axis=0) + a0 + r * (w0 @ np.abs(af[kseg] - z[:, None]))
-    e8 = np.zeros(K)
-    peaks = {k: np.zeros(K) for k in ("v", "t", "u", "p")}
-    viol = np.zeros(K, dtype=bool)
-    act_flags = {c.name: np.zeros(K, dtype=bool) for c in cons}
-    rk = actuator.resistance_ohm / kt
+    states = []
     for tr, wt, parts, seg in per_task:
-        a_s = af[seg]  # (n, K): each sample's segment compliance
-        dq = parts.velocity.at(a_s)
-        tau0 = parts.torque.at(a_s)
-        volt0 = parts.voltage.at(a_s)
-        threshold = 1e-9 * r * (float(np.max(np.abs(tr.velocity_rad_per_s))) + 1e-300)
-        friction = mu * _sign(dq, threshold)
-        tau_f = tau0 + friction
-        power = _power(tau_f, dq, km2)
-        e8 += wt * tr.dt_s * power.sum(axis=0)
-        peak_dq = np.abs(dq).max(axis=0)
-        peaks["v"] = np.maximum(peaks["v"], peak_dq)
-        peaks["t"] = np.maximum(peaks["t"], np.abs(tau_f).max(axis=0))
-        peaks["u"] = np.maximum(peaks["u"], np.abs(volt0 + rk * friction).max(axis=0))
-        peaks["p"] = np.maximum(peaks["p"], power.max(axis=0))
-        peak_of = {"velocity": peak_dq, "torque": np.abs(tau0).max(axis=0), "voltage": np.abs(volt0).max(axis=0)}
-        for con in cons:  # the feasibility check every design passes (friction neglected, as the constraints are)
-            if isinstance(con, ElongationLimit):
-                rows = _elongation_matrix(np.array([tr.torque_nm.min(), tr.torque_nm.max()]), b)
-                val = np.abs(rows @ af).max(axis=0)
-            elif con.part is None:  # the peak current: the friction-free torque over k_t
-                val = np.abs(tau0).max(axis=0) / kt
-            else:
-                val = peak_of[con.part]
-            viol |= feasible & (val > con.bound * (1 + FEASIBILITY_RTOL))
-            act_flags[con.name] |= val >= con.bound * (1 - 1e-6)
-    viol |= feasible & (np.any(af < lower * (1 - FEASIBILITY_RTOL), axis=0) | np.any(af > upper * (1 + FEASIBILITY_RTOL),
-                                                                                    axis=0))
-    if viol.any():  # never return a design that breaks a limit it was given
-        k = int(np.argmax(viol))
-        raise SolverError(f"design_gear_ratios: the optimum at gear ratio {r[k]:g} violates a limit it was given "
-                          "beyond FEASIBILITY_RTOL (rounding at these scales); design that ratio with design_spring",
-                          "infeasible_result")
-    nan = lambda a: np.where(feasible, a, np.nan)  # noqa: E731
-    active = [tuple(n for n, f in act_flags.items() if f[k]) if feasible[k] else () for k in range(K)]
+        rows = _elongation_matrix(np.array([tr.torque_nm.min(), tr.torque_nm.max()]), b)
+        states.append((tr, wt, parts, af[seg], np.abs(rows @ af).max(axis=0)))  # (n, K): each sample's segment
+    outside = np.any(af < lower * (1 - FEASIBILITY_RTOL), axis=0) | np.any(af > upper * (1 + FEASIBILITY_RTOL), axis=0)
     comp = np.where(feasible[None, :], alpha, np.nan).T
-    return BatchDesigns(r, feasible, conflicts, np.max(comp, axis=1), nan(e9), nan(e8), nan(peaks["v"]),
-                        nan(peaks["t"]), nan(peaks["u"]), nan(peaks["p"]), active, comp, b)
+    return _checked(states, cons, actuator, r, feasible, conflicts, np.max(comp, axis=1), e9, outside,
+                    compliances_rad_per_nm=comp, breakpoints_nm=b)
