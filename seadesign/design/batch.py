@@ -28,16 +28,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import MAX_MAGNITUDE, as_array, as_int, as_nonnegative, as_positive
+from .._checks import MAX_MAGNITUDE, as_array, as_int
 from ..energy import _coulomb_weights, eq9_quadratic_sums
 from ..model import _power, _sign, motor_affine  # the package-internal (unchecked) kernels of eqs. 1 and 8
 from ..parameters import ActuatorParams
-from ..springs import PiecewiseLinearSpring, _elongation_matrix
+from ..springs import _elongation_matrix
 from .constraints import ElongationLimit, VelocityLimit, sample_intervals
 from .core import build_constraints
 from .errors import InfeasibleDesignError, SolverError
 from .exact import argmin_sorted_batch, argmin_sorted_ranges
-from .problem import as_tasks, default_breakpoints
+from .problem import as_tasks, compliance_bounds, resolve_breakpoints
 from .report import FEASIBILITY_RTOL
 
 __all__ = ["BatchDesigns", "design_gear_ratios"]
@@ -139,27 +139,16 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
     tasks = as_tasks(traj, weights)
     if any(t.actuator is not None for t in tasks):
         raise ValueError("design_gear_ratios: tasks with their own actuator are not supported; pass one actuator")
-    lower = as_nonnegative("min_compliance_rad_per_nm", min_compliance_rad_per_nm)
-    upper = np.inf if max_compliance_rad_per_nm is None else as_positive("max_compliance_rad_per_nm",
-                                                                         max_compliance_rad_per_nm)
+    lower, upper = compliance_bounds(min_compliance_rad_per_nm, max_compliance_rad_per_nm)
+    upper = np.inf if upper is None else upper
     cons = build_constraints(actuator.replace(gear_ratio=float(r[0])), max_velocity_rad_per_s=max_velocity_rad_per_s,
                              max_elongation_rad=max_elongation_rad, max_torque_nm=max_torque_nm,
                              max_voltage_v=max_voltage_v, max_current_a=max_current_a)
     if any(isinstance(con, VelocityLimit) and con.p != math.inf for con in cons):
         raise ValueError("design_gear_ratios supports a peak velocity limit only (velocity_norm='peak')")
-    if upper < lower:  # as design_spring: no compliance at any ratio
-        raise InfeasibleDesignError(f"max_compliance_rad_per_nm={upper!r} is below min_compliance_rad_per_nm={lower!r}",
-                                    ["min_compliance_rad_per_nm", "max_compliance_rad_per_nm"])
-    segments = as_int("segments", segments, minimum=1)
-    if segments > 1 or breakpoints_nm is not None:
-        if breakpoints_nm is None:
-            b = default_breakpoints(tasks, segments)
-        else:
-            b = PiecewiseLinearSpring(breakpoints_nm, np.zeros(np.size(breakpoints_nm) - 1)).breakpoints_nm
-            if b.size - 1 != segments:
-                raise ValueError(f"breakpoints_nm gives {b.size - 1} segments but segments={segments}")
-        if segments > 1:
-            return _nonlinear(tasks, actuator, r, cons, lower, upper, b)
+    b = resolve_breakpoints(tasks, as_int("segments", segments, minimum=1), breakpoints_nm)
+    if b is not None:
+        return _nonlinear(tasks, actuator, r, cons, lower, upper, b)
     K = r.size
     km2 = actuator.motor_constant_nm_per_sqrt_w ** 2
     bm = actuator.viscous_nm_s_per_rad
@@ -379,7 +368,6 @@ def _nonlinear(tasks, actuator, r, cons, lower, upper, b) -> BatchDesigns:
     breaks the elongation limit, the exact solver runs for that ratio.
     """
     from .separable import Elongation, solve_arrays, _per_sample
-    from .errors import InfeasibleDesignError
 
     K, m = r.size, b.size - 1
     km2 = actuator.motor_constant_nm_per_sqrt_w ** 2

@@ -26,9 +26,9 @@ from ..springs import LinearSpring, PiecewiseLinearSpring, as_spring
 from . import convex, exact, linear
 from .constraints import ElongationLimit, PowerBound, TorqueLimit, VelocityLimit, VoltageLimit
 from .drive_limits import CurrentLimit, InductiveVoltageLimit, RmsCurrentLimit
-from .errors import InfeasibleDesignError, SolverError
+from .errors import SolverError
 from .objectives import parse_objective
-from .problem import DesignProblem, as_tasks, default_breakpoints
+from .problem import DesignProblem, as_tasks, compliance_bounds, resolve_breakpoints
 from .report import FEASIBILITY_RTOL, SpringDesign, constraint_table, violations
 
 __all__ = ["design_spring", "constraint_values", "build_constraints", "CONSTRAINT_KEYWORDS", "MAX_SEGMENTS"]
@@ -279,23 +279,9 @@ def design_spring(
         raise ValueError(f"method must be 'auto', 'exact' or 'cvxpy', got {method!r}")
     if aggregate not in ("sum", "max"):
         raise ValueError(f"aggregate must be 'sum' or 'max', got {aggregate!r}")
-    lower = as_nonnegative("min_compliance_rad_per_nm", min_compliance_rad_per_nm)
-    upper = None if max_compliance_rad_per_nm is None else as_positive("max_compliance_rad_per_nm",
-                                                                        max_compliance_rad_per_nm)
-    if upper is not None and upper < lower:
-        raise InfeasibleDesignError(f"max_compliance_rad_per_nm={upper!r} is below min_compliance_rad_per_nm={lower!r}",
-                                    ["min_compliance_rad_per_nm", "max_compliance_rad_per_nm"])
+    lower, upper = compliance_bounds(min_compliance_rad_per_nm, max_compliance_rad_per_nm)
     scales = _scales(compliance_tolerance)
-    breakpoints = None
-    if segments > 1 or breakpoints_nm is not None:
-        if breakpoints_nm is None:
-            breakpoints = default_breakpoints(tasks, segments)
-        else:
-            breakpoints = PiecewiseLinearSpring(breakpoints_nm, np.zeros(np.size(breakpoints_nm) - 1)).breakpoints_nm
-            if breakpoints.size - 1 != segments:
-                raise ValueError(f"breakpoints_nm gives {breakpoints.size - 1} segments but segments={segments}")
-        if segments == 1:
-            breakpoints = None
+    breakpoints = resolve_breakpoints(tasks, segments, breakpoints_nm)
     cons = build_constraints(actuator, max_velocity_rad_per_s=max_velocity_rad_per_s, velocity_norm=velocity_norm,
                              max_elongation_rad=max_elongation_rad, max_torque_nm=max_torque_nm,
                              max_voltage_v=max_voltage_v, max_power_w=max_power_w, power_bound_beta=power_bound_beta,

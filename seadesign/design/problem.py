@@ -18,14 +18,16 @@ from functools import cached_property
 
 import numpy as np
 
-from .._checks import as_int, as_nonnegative
+from .._checks import as_int, as_nonnegative, as_positive
 from ..energy import EnergyCoefficients, coefficients_from_affine
 from ..model import Affine, MotorAffine, motor_affine
 from ..parameters import ActuatorParams
 from ..springs import _elongation_matrix
 from ..trajectories import LoadTrajectory
+from .errors import InfeasibleDesignError
 
-__all__ = ["Task", "Scenario", "DesignProblem", "as_tasks", "default_breakpoints"]
+__all__ = ["Task", "Scenario", "DesignProblem", "as_tasks", "default_breakpoints", "compliance_bounds",
+           "resolve_breakpoints"]
 
 
 @dataclass(frozen=True)
@@ -126,6 +128,49 @@ def default_breakpoints(tasks_or_traj, segments: int) -> np.ndarray:
         raise ValueError("the load torque is identically zero: no torque range to divide into segments; "
                          "pass breakpoints_nm explicitly")
     return np.linspace(lo, hi, segments + 1)
+
+
+def compliance_bounds(min_compliance_rad_per_nm, max_compliance_rad_per_nm):
+    """The checked compliance bounds ``(lower, upper)`` [rad/(N·m)] (``upper`` None: none), or the conflict.
+
+    Parameters
+    ----------
+    min_compliance_rad_per_nm : float
+        Lower bound, ``>= 0``.
+    max_compliance_rad_per_nm : float or None
+        Upper bound, ``> 0``, or None.
+    """
+    lower = as_nonnegative("min_compliance_rad_per_nm", min_compliance_rad_per_nm)
+    upper = None if max_compliance_rad_per_nm is None else as_positive("max_compliance_rad_per_nm",
+                                                                        max_compliance_rad_per_nm)
+    if upper is not None and upper < lower:
+        raise InfeasibleDesignError(f"max_compliance_rad_per_nm={upper!r} is below min_compliance_rad_per_nm={lower!r}",
+                                    ["min_compliance_rad_per_nm", "max_compliance_rad_per_nm"])
+    return lower, upper
+
+
+def resolve_breakpoints(tasks, segments: int, breakpoints_nm=None):
+    """The torque breakpoints of an ``m``-segment spring [N·m], checked; None for a linear spring.
+
+    Parameters
+    ----------
+    tasks : list of Task
+        The tasks (their torque range and zero set the default equal-width segments).
+    segments : int
+        Number of segments (already checked).
+    breakpoints_nm : array_like, optional
+        Given breakpoints (``segments + 1`` increasing values), checked even for ``segments == 1``.
+    """
+    if segments == 1 and breakpoints_nm is None:
+        return None
+    if breakpoints_nm is None:
+        return default_breakpoints(tasks, segments)
+    from ..springs import PiecewiseLinearSpring
+
+    b = PiecewiseLinearSpring(breakpoints_nm, np.zeros(np.size(breakpoints_nm) - 1)).breakpoints_nm
+    if b.size - 1 != segments:
+        raise ValueError(f"breakpoints_nm gives {b.size - 1} segments but segments={segments}")
+    return b if segments > 1 else None
 
 
 def _scaled(a: Affine, s: float) -> Affine:
