@@ -37,7 +37,6 @@ from ..energy import _coulomb_weights, eq9_quadratic_sums
 from ..model import affine_rows
 from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLimit, sample_intervals
 from .exact import _argmin_sorted, intersect
-from .objectives import Energy
 
 __all__ = ["solve", "trajectory_sums"]
 
@@ -190,12 +189,10 @@ def solve(traj, actuator, objective, constraints, lower, upper):
     """
     if actuator.gear_load_coulomb_fraction:
         return None
-    heat_w = coulomb_w = 0.0
-    for w, obj in objective.parts:
-        if not isinstance(obj, Energy):
-            return None
-        heat_w += w
-        coulomb_w += w if obj.coulomb else 0.0
+    weights = objective.energy_weights
+    if weights is None:
+        return None
+    heat_w, coulomb_w = weights
     peak, kinds = [], []
     for con in constraints:
         kind = _PEAK.get(type(con))

@@ -297,6 +297,14 @@ class WeightedObjective:
         return all(isinstance(o, Energy) for w, o in self.parts if w > 0)
 
     @cached_property
+    def energy_weights(self):
+        """``(w, w_c)``: the total weight of the eq. 9 parts and of those with Coulomb friction; None if not energy-only."""
+        if not self.energy_only:
+            return None
+        total = sum(w for w, o in self.parts if w > 0)
+        return total, sum(w for w, o in self.parts if w > 0 and o.coulomb)
+
+    @cached_property
     def rms_only(self) -> bool:
         """Whether the objective is the RMS motor velocity alone."""
         return all(isinstance(o, VelocityNorm) and o.p == 2.0 for w, o in self.parts if w > 0)

@@ -242,11 +242,7 @@ def _energy_terms_one_pass(problem, obj):
     act = sc.actuator
     if act.gear_load_coulomb_fraction:
         return None
-    heat_w = coulomb_w = 0.0
-    for w, o in obj.parts:
-        if w:
-            heat_w += sc.weight * w
-            coulomb_w += sc.weight * w if o.coulomb else 0.0
+    heat_w, coulomb_w = (sc.weight * w for w in obj.energy_weights)
     m, seg, S = problem.m, sc.segment, trajectory_sums(sc.traj)
     X, dt = S.X, S.dt
     qd, tau, td = X[0], X[2], X[3]
