@@ -22,9 +22,9 @@ from .._checks import as_int, as_nonnegative, as_positive
 from ..energy import EnergyCoefficients, coefficients_from_affine
 from ..model import Affine, MotorAffine, motor_affine
 from ..parameters import ActuatorParams
-from ..springs import _elongation_matrix
 from ..trajectories import LoadTrajectory
 from .errors import InfeasibleDesignError
+from .segmentation import segmentation
 
 __all__ = ["Task", "Scenario", "DesignProblem", "as_tasks", "default_breakpoints", "compliance_bounds",
            "resolve_breakpoints"]
@@ -164,7 +164,19 @@ def resolve_breakpoints(tasks, segments: int, breakpoints_nm=None):
     if segments == 1 and breakpoints_nm is None:
         return None
     if breakpoints_nm is None:
-        return default_breakpoints(tasks, segments)
+        if len(tasks) != 1:
+            return default_breakpoints(tasks, segments)
+        # one task: its default breakpoints, computed once per trajectory and segment count (read-only)
+        traj = tasks[0].trajectory
+        store = traj.__dict__.get("_default_breakpoints")
+        if store is None:
+            store = {}
+            object.__setattr__(traj, "_default_breakpoints", store)
+        b = store.get(segments)
+        if b is None:
+            b = store[segments] = default_breakpoints(tasks, segments)
+            b.flags.writeable = False
+        return b
     from ..springs import PiecewiseLinearSpring
 
     b = PiecewiseLinearSpring(breakpoints_nm, np.zeros(np.size(breakpoints_nm) - 1)).breakpoints_nm
@@ -192,6 +204,8 @@ class Scenario:
         Compliance scale [-].
     segment : ndarray of int or None
         Segment of each sample (None for a linear spring).
+    segmentation : Segmentation or None
+        The trajectory's segment structure (:mod:`~seadesign.design.segmentation`; None for a linear spring).
     parts : MotorAffine
         Eqs. 7, 1 (friction neglected) and 5 as offset + slope·α, slopes scaled by ``s``.
     coef : EnergyCoefficients
@@ -199,12 +213,13 @@ class Scenario:
     """
 
     def __init__(self, task: Task, actuator: ActuatorParams, weight: float, scale: float, parts: MotorAffine,
-                 coef, segment, elongation_rows):
+                 coef, segment, elongation_rows, segmentation=None):
         self.task, self.actuator, self.weight, self.scale = task, actuator, weight, scale
         self.traj = task.trajectory
         self.parts = MotorAffine(*(_scaled(a, scale) for a in parts))
         self._coef = coef  # EnergyCoefficients, or a function computing them (shared by a task's scales)
         self.segment = segment
+        self.segmentation = segmentation
         self.elongation_rows = scale * elongation_rows  # (2, m): elongation at the smallest and largest torque
 
     @cached_property
@@ -259,13 +274,13 @@ class DesignProblem:
             coef = functools.cache(functools.partial(coefficients_from_affine, traj, act, parts))
             tau = traj.torque_nm
             if breakpoints is None:
-                seg = None
+                seg = grouping = None
                 rows = np.array([[float(tau.min())], [float(tau.max())]])
-            else:
-                seg = np.searchsorted(breakpoints[1:-1], tau, side="right")  # 0 … m-1: the outer segments extend
-                rows = _elongation_matrix(np.array([tau.min(), tau.max()]), breakpoints)
+            else:  # 0 … m-1: the outer segments extend; computed once per (trajectory, breakpoints)
+                grouping = segmentation(traj, breakpoints)
+                seg, rows = grouping.segment, grouping.elongation_rows
             for s in scales:
-                self.scenarios.append(Scenario(task, act, task.weight / share, s, parts, coef, seg, rows))
+                self.scenarios.append(Scenario(task, act, task.weight / share, s, parts, coef, seg, rows, grouping))
 
     @property
     def nominal(self) -> list:

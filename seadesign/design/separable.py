@@ -198,7 +198,7 @@ def _energy_terms(problem, obj):
     """``(a2, a1, z, w, seg, a0)``: per-segment coefficients, kinks and the constant of the weighted eq. 9."""
     fast = _energy_terms_one_pass(problem, obj)
     if fast is not None:
-        return fast
+        return fast[:6]
     m = problem.m
     a2, a1 = np.zeros(m), np.zeros(m)
     a0 = 0.0
@@ -227,14 +227,16 @@ def _energy_terms(problem, obj):
 
 
 def _energy_terms_one_pass(problem, obj):
-    """:func:`_energy_terms` for one task at scale 1 with a constant Coulomb level, from per-trajectory sums.
+    """:func:`_energy_terms` for one task at scale 1 with a constant Coulomb level, from cached sums.
 
-    The smooth part per segment is :func:`seadesign.energy.eq9_quadratic_sums` with an inner
-    product that sums per segment; the kinks, their order and the Coulomb constants are the
-    trajectory's own (:func:`seadesign.design.linear.trajectory_sums`). None when it does not apply.
+    The smooth part of eq. 9 in segment :math:`s` is the linear spring's quadratic form
+    (:func:`seadesign.energy.eq9_quadratic_sums` on the channels' unit basis, cached per actuator
+    by :mod:`seadesign.design.linear`) of the segment's Gram matrix of the load channels; the
+    kinks in (segment, z) order and their unit-weight sums are the trajectory's own
+    (:mod:`seadesign.design.segmentation`). Returns the terms and the kinks as a :class:`_Kinks`,
+    or None when this does not apply.
     """
-    from ..energy import _coulomb_weights, eq9_quadratic_sums
-    from .linear import trajectory_sums
+    from .linear import _TAU, _QD, _actuator_terms, trajectory_sums
 
     if len(problem.scenarios) != 1 or problem.scenarios[0].scale != 1.0:
         return None
@@ -243,25 +245,22 @@ def _energy_terms_one_pass(problem, obj):
     if act.gear_load_coulomb_fraction:
         return None
     heat_w, coulomb_w = (sc.weight * w for w in obj.energy_weights)
-    m, seg, S = problem.m, sc.segment, trajectory_sums(sc.traj)
-    X, dt = S.X, S.dt
-    qd, tau, td = X[0], X[2], X[3]
-    km2 = act.motor_constant_nm_per_sqrt_w ** 2
-    r = act.gear_ratio
-
-    def dot(u, v):  # one sum per segment
-        return np.bincount(seg, u * v, m)
-
-    g = sc.parts.torque  # friction-free eq. 1: γ1 α + γ2
-    a2, a1, a0s = eq9_quadratic_sums(dot, g.slope, g.offset, qd, td, dot(tau, qd) / act.gear_efficiency, dt, km2,
-                                     act.viscous_nm_s_per_rad * r * r)
-    a2, a1, a0 = heat_w * a2, heat_w * a1, heat_w * float(a0s.sum())
-    abs_weight, heat = _coulomb_weights(act.coulomb_nm, act, km2)
-    c = coulomb_w * dt * abs_weight
+    grouping, S, A = sc.segmentation, trajectory_sums(sc.traj), _actuator_terms(act)
+    dt = S.dt
+    quad = grouping.gram @ A.quad.T  # (m, 3): eq. 9's a2, a1, a0 per segment, per unit weight, without Δt
+    f = heat_w * dt
+    a2, a1 = f * quad[:, 0], f * quad[:, 1]
+    a0 = f * (float(quad[:, 2].sum()) - float(S.gram[_TAU, _QD]) / act.gear_efficiency)
+    c = coulomb_w * dt * A.abs_weight
     if not c > 0:
-        return a2, a1, np.zeros(0), np.zeros(0), np.zeros(0, np.intp), a0
-    a0 += coulomb_w * dt * heat * S.n + c * S.still_abs_qd
-    return a2, a1, S.zs, c * S.abs_td, seg[S.z_order], a0
+        return a2, a1, np.zeros(0), np.zeros(0), np.zeros(0, np.intp), a0, None
+    a0 += coulomb_w * dt * A.heat_w * S.n + c * S.still_abs_qd
+    unit = grouping.cache.get("kinks")
+    if unit is None:
+        unit = grouping.cache["kinks"] = _Kinks.grouped(grouping.kink_z, grouping.kink_abs_rate,
+                                                        grouping.kink_segment, problem.m)
+    K = unit.scaled(c)
+    return a2, a1, K.z, K.w, K.seg, a0, K
 
 
 def _z_order(sc):
@@ -282,41 +281,39 @@ def _box(problem, cons, lower, upper):
     names = [_LOWER, _UPPER]
     lo, lo_by = np.full(m, float(lower)), np.zeros(m, np.intp)
     hi, hi_by = np.full(m, math.inf if upper is None else float(upper)), np.ones(m, np.intp)
-    groups = {}
     for con in cons:
         if not _per_sample(con):
             continue
         k, b = len(names), con.bound
         names.append(con.name)
         for sc in problem.scenarios:
-            key = id(sc.segment)
-            if key not in groups:  # samples grouped by segment, once per task
-                cnt = np.bincount(sc.segment, minlength=m)
-                full = cnt > 0
-                small = np.int16 if m < 2**15 else np.intp  # a stable radix sort for 16-bit keys
-                groups[key] = (np.argsort(sc.segment.astype(small), kind="stable"), (np.cumsum(cnt) - cnt)[full], full)
-            order, starts, full = groups[key]
             part = con.sample_bounds(sc)
             lo_i, hi_i = sample_intervals(part.slope, part.offset, b)
             if np.any(lo_i == math.inf):  # a sample that does not depend on the compliance exceeds the bound
                 raise InfeasibleDesignError(f"{con.name}={b:g} cannot be met by any compliance (a sample whose "
                                             "value does not depend on the compliance exceeds it)", [con.name])
-            seg_lo = np.maximum.reduceat(lo_i[order], starts)
-            seg_hi = np.minimum.reduceat(hi_i[order], starts)
-            up = np.zeros(m, bool)
-            up[full] = seg_lo > lo[full]
-            lo[up], lo_by[up] = seg_lo[up[full]], k
-            dn = np.zeros(m, bool)
-            dn[full] = seg_hi < hi[full]
-            hi[dn], hi_by[dn] = seg_hi[dn[full]], k
+            grouping = sc.segmentation
+            seg_lo = grouping.reduce(np.maximum, lo_i, -math.inf)
+            seg_hi = grouping.reduce(np.minimum, hi_i, math.inf)
+            up = seg_lo > lo
+            lo[up], lo_by[up] = seg_lo[up], k
+            dn = seg_hi < hi
+            hi[dn], hi_by[dn] = seg_hi[dn], k
     names = np.array(names, dtype=object)
     return lo, hi, names[lo_by], names[hi_by]
 
 
 def _elongation(problem, con) -> Elongation:
-    rows = np.concatenate([sc.elongation_rows for sc in problem.scenarios])
-    return Elongation(np.max(np.maximum(rows, 0.0), axis=0), np.max(np.maximum(-rows, 0.0), axis=0), con.bound,
-                      con.name)
+    one = len(problem.scenarios) == 1 and problem.scenarios[0].scale == 1.0
+    g = problem.scenarios[0].segmentation.cache.get("elongation") if one else None
+    if g is None:
+        rows = np.concatenate([sc.elongation_rows for sc in problem.scenarios])
+        g = np.max(np.maximum(rows, 0.0), axis=0), np.max(np.maximum(-rows, 0.0), axis=0)
+        if one:  # the trajectory's own couplings, kept with its segmentation
+            for v in g:
+                v.flags.writeable = False
+            problem.scenarios[0].segmentation.cache["elongation"] = g
+    return Elongation(*g, con.bound, con.name)
 
 
 def _rms_bounds(problem, con):
@@ -357,12 +354,13 @@ def solve(problem, obj, cons, lower, upper):
     InfeasibleDesignError
         No compliances meet the constraints; ``conflicts`` names those in conflict.
     """
-    a2, a1, z, w, seg, a0 = _energy_terms(problem, obj)
+    fast = _energy_terms_one_pass(problem, obj)
+    a2, a1, z, w, seg, a0, K = fast if fast is not None else (*_energy_terms(problem, obj), None)
     lo, hi, lo_names, hi_names = _box(problem, cons, lower, upper)
     elong = next((_elongation(problem, c) for c in cons if isinstance(c, ElongationLimit)), None)
     rms = [q for c in cons if _rms(c) for q in _rms_bounds(problem, c)]
     alpha = solve_arrays(a2, a1, z, w, seg, lo, hi, elong, rms, lo_names=lo_names, hi_names=hi_names,
-                         z_sorted=_kinks_sorted(problem))
+                         z_sorted=_kinks_sorted(problem), kinks=K)
     # the objective at the optimum from the same sums (eq. 9 = Σ_s f_s(α_s) + the constant)
     problem.objective_at_optimum = (float(a2 @ (alpha * alpha) + a1 @ alpha) + a0
                                     + float(w @ np.abs(alpha[seg] - z)))
@@ -377,8 +375,18 @@ class _Kinks:
         order = np.arange(z.size) if z_sorted else np.argsort(z)
         small = np.int16 if m < 2**15 else np.intp  # a stable radix sort for 16-bit keys
         order = order[np.argsort(seg[order].astype(small), kind="stable")]  # exact (segment, z) order
+        self._sums(z[order], w[order], seg[order], m)
+
+    @classmethod
+    def grouped(cls, z, w, seg, m):
+        """From kinks already in (segment, z) order (e.g. a :class:`~seadesign.design.segmentation.Segmentation`'s)."""
+        self = object.__new__(cls)
+        self._sums(z, w, seg, m)
+        return self
+
+    def _sums(self, z, w, seg, m):
         self.m = m
-        self.z, self.w, self.seg = z[order], w[order], seg[order]
+        self.z, self.w, self.seg = z, w, seg
         self.nk = self.z.size
         self.cnt = np.bincount(self.seg, minlength=m)
         ends = np.cumsum(self.cnt)
@@ -392,6 +400,13 @@ class _Kinks:
             self.S_left[1:] = self.S_right[:-1]
             first = self.start[self.cnt > 0]
             self.S_left[first] = -self.W[self.seg[first]]
+
+    def scaled(self, c: float) -> "_Kinks":
+        """The same kinks with every weight times ``c > 0`` (the sums scale with it)."""
+        out = object.__new__(type(self))
+        out.m, out.z, out.seg, out.nk, out.cnt, out.start = self.m, self.z, self.seg, self.nk, self.cnt, self.start
+        out.w, out.W, out.S_right, out.S_left = c * self.w, c * self.W, c * self.S_right, c * self.S_left
+        return out
 
     def s_at(self, x, strict):
         """Σ w sign(α - z) just right (``strict=False``) or just left (``strict=True``) of α = x, per segment."""
@@ -436,62 +451,101 @@ class _Curve:
     non-increasing along the segment's block.
     """
 
-    def __init__(self, K, A2, A1, lo, hi, g, segs, ends):
-        ns = segs.size
-        self.segs, self.g = segs, g[segs]
-        self.a2, self.a1 = A2[segs], A1[segs]
-        self.Cmin = float(self.g @ lo[segs])
+    @classmethod
+    def build(cls, K, A2, A1, lo, hi, sides, ends):
+        """The curves of several sides ``[(g, segs), ...]`` (disjoint ``segs``), their kinks in one pass.
+
+        ``hi`` is the minimiser at zero multiplier (so ``alpha0 = hi[segs]``)."""
         (S_lo, n_le), (S_hi, n_lt) = ends
+        sizes = [sg.size for _, sg in sides]
+        segs = np.concatenate([sg for _, sg in sides])
+        gs = np.concatenate([g[sg] for g, sg in sides])
+        ns = segs.size
         k_in = (n_lt - n_le)[segs]  # kinks strictly inside the box: a contiguous run of each segment
         kb = k_in + 2
-        self.off = np.cumsum(kb) - kb
-        self.top = self.off + kb  # one past each block
-        N = int(kb.sum())
+        top = np.cumsum(kb)
+        off = top - kb
+        N = int(top[-1]) if ns else 0
         j = np.repeat(np.arange(ns), kb)
         x, Sl, Sr = np.empty(N), np.empty(N), np.empty(N)
-        first, last = self.off, self.top - 1
+        first, last = off, top - 1
         x[first], Sr[first], Sl[first] = lo[segs], S_lo[segs], 0.0
         x[last], Sl[last], Sr[last] = hi[segs], S_hi[segs], 0.0
-        tot = int(k_in.sum())
+        tot = N - 2 * ns
         if tot:
             run = np.arange(tot) - np.repeat(np.cumsum(k_in) - k_in, k_in)
             src = np.repeat((K.start + n_le)[segs], k_in) + run
             dst = np.repeat(first + 1, k_in) + run
             x[dst], Sl[dst], Sr[dst] = K.z[src], K.S_left[src], K.S_right[src]
-        a2j, a1j, gj = self.a2[j], self.a1[j], self.g[j]
-        self.mu_p = -(2 * a2j * x + (a1j + Sr)) / gj
-        self.mu_m = -(2 * a2j * x + (a1j + Sl)) / gj
-        self.mu_p[last], self.mu_m[first] = -np.inf, np.inf
-        self.x, self.Sl, self.j = x, Sl, j
-        curved = self.a2 > 0
-        with np.errstate(divide="ignore"):
-            self.rate = np.where(curved, -self.g / np.where(curved, 2 * self.a2, 1.0), 0.0)  # dα/dλ on a piece
-        self.alpha0, _ = self.state(0.0)
-        self.C0 = float(self.g @ self.alpha0)
-        k0 = self.top - np.add.reduceat(self.mu_p <= 0, self.off)
-        slope0 = np.where(self.mu_m[k0] > 0, 0.0, self.rate)  # just right of λ = 0: leaving at 0 has happened
-        # events λ > 0 in ascending order within each block (reverse of the block's order), then merged
-        sq = self.g * self.rate  # dC/dλ of a segment on a piece (<= 0)
-        enter = np.isfinite(self.mu_p) & (self.mu_p > 0)
-        leave = (self.mu_m > 0) & np.isfinite(self.mu_m) & curved[j]
-        nxt = np.minimum(np.arange(N) + 1, N - 1)
-        jump = np.where(curved[j], 0.0, gj * (x - x[nxt]))  # a2 = 0: straight from the next kink to this one
+        a2, a1 = A2[segs], A1[segs]
+        gj = gs[j]
+        d = 2 * a2[j] * x + a1[j]
+        mu_p, mu_m = -(d + Sr) / gj, -(d + Sl) / gj
+        mu_p[last], mu_m[first] = -np.inf, np.inf
+        curved = a2 > 0
+        rate = np.where(curved, -gs / np.where(curved, 2 * a2, 1.0), 0.0)  # dα/dλ on a piece
+        # the slope of each segment just right of λ = 0 (leaving a kink at 0 has happened)
+        k0 = top - np.add.reduceat(mu_p <= 0, off) if ns else top
+        slope0 = np.where(mu_m[k0] > 0, 0.0, rate)
+        # events λ > 0 in ascending order within each block (reverse of the block's order)
+        sq = gs * rate  # dC/dλ of a segment on a piece (<= 0)
+        enter = (mu_p > 0) & (mu_p < np.inf)
+        leave = (mu_m > 0) & (mu_m < np.inf) & curved[j]
+        jump = np.zeros(N)
+        if not curved.all():  # a2 = 0: straight from the next kink to this one
+            flat = ~curved[j][:-1]
+            jump[:-1][flat] = (gj[:-1] * (x[:-1] - x[1:]))[flat]
         lam, keep, dB, J = np.empty(2 * N), np.empty(2 * N, bool), np.empty(2 * N), np.zeros(2 * N)
-        lam[1::2], lam[0::2] = self.mu_m[::-1], self.mu_p[::-1]  # per block: arrive at a kink, then leave it
+        lam[1::2], lam[0::2] = mu_m[::-1], mu_p[::-1]  # per block: arrive at a kink, then leave it
         keep[1::2], keep[0::2] = leave[::-1], enter[::-1]
         dB[1::2] = sq[j][::-1]
         dB[0::2] = -dB[1::2]
         J[0::2] = jump[::-1]
+        # the sides' events are contiguous (in reverse side order): split them by the kept counts
+        kept = np.concatenate([[0], np.cumsum(keep)])
+        out, curves, s0 = [], [], 0
+        for (g, _), size in zip(sides, sizes):
+            cv = object.__new__(cls)
+            n0 = int(off[s0]) if size else 0
+            n1 = int(top[s0 + size - 1]) if size else 0
+            sl = slice(s0, s0 + size)
+            cv.segs, cv.g, cv.a2, cv.a1, cv.rate = segs[sl], gs[sl], a2[sl], a1[sl], rate[sl]
+            cv.off, cv.top = off[sl] - n0, top[sl] - n0
+            cv.x, cv.Sl, cv.mu_p, cv.mu_m = x[n0:n1], Sl[n0:n1], mu_p[n0:n1], mu_m[n0:n1]
+            cv.Cmin = float(cv.g @ lo[cv.segs])
+            cv.alpha0 = hi[cv.segs]
+            cv.C0 = float(cv.g @ cv.alpha0)
+            e0, e1 = int(kept[2 * (N - n1)]), int(kept[2 * (N - n0)])  # this side's kept events
+            curves.append((cv, e0, e1, float(cv.g @ slope0[sl])))
+            s0 += size
         lam, dB, J = lam[keep], dB[keep], J[keep]
-        order = np.argsort(lam, kind="stable")  # merges the sorted runs
+        for cv, e0, e1, B0 in curves:
+            cv._polyline(lam[e0:e1], dB[e0:e1], J[e0:e1], B0)
+            out.append(cv)
+        return out
+
+    def _polyline(self, lam, dB, J, B0):
+        r""":math:`C(\lambda)` through its events (multiplier, slope change, jump), from :math:`C(0)`."""
+        order = np.argsort(lam, kind="stable")  # merges the blocks' sorted runs
         lam, dB, J = lam[order], dB[order], J[order]
-        B0 = float(self.g @ slope0)
-        B_before = np.concatenate([[B0], B0 + np.cumsum(dB)[:-1]]) if lam.size else np.zeros(0)
-        after = self.C0 + np.cumsum(B_before * np.diff(lam, prepend=0.0) + J)
-        PY = np.empty(2 * lam.size + 1)
-        PY[0], PY[1::2], PY[2::2] = self.C0, after - J, after
+        ne = lam.size
+        PY = np.empty(2 * ne + 1)
+        PY[0] = self.C0
+        if ne:
+            B_before = np.empty(ne)
+            B_before[0] = B0
+            np.cumsum(dB[:-1], out=B_before[1:])
+            B_before[1:] += B0
+            step = np.empty(ne)
+            step[0] = lam[0]
+            np.subtract(lam[1:], lam[:-1], out=step[1:])
+            after = np.cumsum(B_before * step + J)
+            after += self.C0
+            PY[1::2], PY[2::2] = after - J, after
         self.PY = np.maximum(np.minimum.accumulate(PY), self.Cmin)  # non-increasing, down to Σ g lo
-        self.PL = np.concatenate([[0.0], np.repeat(lam, 2)])
+        self.PL = np.empty(2 * ne + 1)
+        self.PL[0] = 0.0
+        self.PL[1::2] = self.PL[2::2] = lam
         self._nPY = -self.PY
 
     def state(self, lam, left=False):
@@ -499,8 +553,7 @@ class _Curve:
         passed = (self.mu_p < lam) if left else (self.mu_p <= lam)
         k0 = self.top - np.add.reduceat(passed, self.off)
         at = lam <= self.mu_m[k0]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            piece = -(self.a1 + self.Sl[k0] + lam * self.g) / (2 * self.a2)
+        piece = -(self.a1 + self.Sl[k0] + lam * self.g) / (2 * self.a2)
         return np.where(at, self.x[k0], piece), np.where(at, 0.0, self.rate)
 
     def lam_min(self, b):
@@ -508,9 +561,9 @@ class _Curve:
         b = np.asarray(b, dtype=float)
         i = np.minimum(np.searchsorted(self._nPY, -b, "left"), self.PY.size - 1)
         i0 = np.maximum(i - 1, 0)
-        d = self.PY[i0] - self.PY[i]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = np.minimum(np.maximum(np.where(d > 0, (self.PY[i0] - b) / d, 1.0), 0.0), 1.0)
+        y0 = self.PY[i0]
+        d = y0 - self.PY[i]
+        t = np.minimum(np.maximum(np.where(d > 0, (y0 - b) / d, 1.0), 0.0), 1.0)
         return np.where(i == 0, 0.0, self.PL[i0] + t * (self.PL[i] - self.PL[i0]))
 
     def lam_max(self, b):
@@ -520,9 +573,9 @@ class _Curve:
         last = self.PY.size - 1
         i0 = np.minimum(np.maximum(i, 0), last)
         i1 = np.minimum(i0 + 1, last)
-        d = self.PY[i0] - self.PY[i1]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = np.minimum(np.maximum(np.where(d > 0, (self.PY[i0] - b) / d, 0.0), 0.0), 1.0)
+        y0 = self.PY[i0]
+        d = y0 - self.PY[i1]
+        t = np.minimum(np.maximum(np.where(d > 0, (y0 - b) / d, 0.0), 0.0), 1.0)
         lam = self.PL[i0] + t * (self.PL[i1] - self.PL[i0])
         return np.where(i < 0, 0.0, np.where(i >= last, np.inf, lam))
 
@@ -576,9 +629,17 @@ def _elongation_solve(K, A2, A1, lo, hi, el, lo_names):
     shared = np.flatnonzero((gp > 0) & (gm > 0))
     if shared.size > 1:
         raise SolverError("the elongation couplings share more than one segment", "not_separable")
+    # the curves divide by zero curvature and meet infinite multipliers where a budget runs out: both handled
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        return _coupled(K, A2, A1, lo, alpha, el, lo_names, shared)
+
+
+def _coupled(K, A2, A1, lo, top, el, lo_names, shared):
+    """:func:`_elongation_solve` once a coupling is over its bound at the box minimiser ``top``."""
+    e = el.bound
+    gp, gm = el.g_plus, el.g_minus
     # a positive multiplier only lowers a minimiser: the box of each side's curve is [lo, α(0)]
-    top = alpha
-    alpha = alpha.copy()
+    alpha = top.copy()
     ends = (K.s_at(lo, strict=False), K.s_at(top, strict=True))
     over_p, over_m = gp @ top > e * (1 + _TIGHT), gm @ top > e * (1 + _TIGHT)
     if over_p != over_m:  # one side over its bound: its coupling alone, the other's multiplier zero if it then holds
@@ -587,18 +648,19 @@ def _elongation_solve(K, A2, A1, lo, hi, el, lo_names):
         free = sup & (lo < top)
         fixed = float(g[sup & ~free] @ lo[sup & ~free])
         one = alpha.copy()
-        cv = _Curve(K, A2, A1, lo, top, g, np.flatnonzero(free), ends)
+        cv, = _Curve.build(K, A2, A1, lo, top, [(g, np.flatnonzero(free))], ends)
         one[cv.segs] = cv.meet(e - fixed)
         _take_back(one, g, e, lo)
         if other @ one <= e * (1 + _TIGHT):  # KKT: this side tight with its multiplier, the other slack with none
             return one
-    sides = []
+    parts, budgets = [], []
     for g in (gp, gm):
         sup = g > 0
         sup[shared] = False
         free = sup & (lo < top)
-        fixed = float(g[sup & ~free] @ lo[sup & ~free])
-        sides.append((_Curve(K, A2, A1, lo, top, g, np.flatnonzero(free), ends), e - fixed))
+        budgets.append(e - float(g[sup & ~free] @ lo[sup & ~free]))
+        parts.append((g, np.flatnonzero(free)))
+    sides = list(zip(_Curve.build(K, A2, A1, lo, top, parts, ends), budgets))
     if shared.size:
         s0 = int(shared[0])
         alpha[s0] = _shared_compliance(K, A2, A1, lo, top, s0, gp[s0], gm[s0], sides, el, lo_names)
@@ -643,33 +705,36 @@ def _shared_compliance(K, A2, A1, lo, hi, s0, gp0, gm0, sides, el, lo_names):
             return df + gp0 * cp.lam_max(bp - gp0 * x) + gm0 * cm.lam_max(bm - gm0 * x)
         return df + gp0 * cp.lam_min(bp - gp0 * x) + gm0 * cm.lam_min(bm - gm0 * x)
 
-    inner = lambda v: v[(v > lo0) & (v < xmax)]  # noqa: E731
-    x = np.unique(np.concatenate([[lo0], inner(z0), inner((bp - cp.PY) / gp0), inner((bm - cm.PY) / gm0), [xmax]]))
-    x = x[np.concatenate([[True], np.diff(x) > 1e-13 * np.maximum(np.abs(x[1:]), 1e-300)])]  # drop near-copies
-    if x[-1] < xmax:
-        x[-1] = xmax
-    if x.size == 1:
-        return float(x[0])
-    # the subgradient is linear on each piece between breakpoints and may jump at one (a side's multiplier
-    # jumps where its curve is flat). A breakpoint's position carries rounding, so its one-sided values are
-    # not evaluated at it: each piece's end values are extrapolated from two points inside it
-    xa, xb = x[:-1], x[1:]
-    q1, q3 = xa + 0.25 * (xb - xa), xa + 0.75 * (xb - xa)
-    g13 = grad(np.concatenate([q1, q3]), True)  # one vectorised evaluation for both interior points
-    g1, g3 = g13[:q1.size], g13[q1.size:]
-    with np.errstate(invalid="ignore", over="ignore"):  # a side's multiplier is unbounded where its budget runs out
-        slope = (g3 - g1) / (q3 - q1)
-        ga, gb = g1 - slope * (q1 - xa), g3 + slope * (xb - q3)  # just right of xa, just left of xb
-    ga, gb = np.where(np.isfinite(ga), ga, g1), np.where(np.isfinite(gb), gb, g3)
-    reach = gb >= 0
-    if not reach.any():
-        return float(xmax)  # still decreasing at the largest compliance the elongation bounds allow
-    j = int(np.argmax(reach))
-    if ga[j] >= 0:
-        return float(xa[j])  # the subgradient jumps over zero at this breakpoint (or is zero there)
-    if not np.isfinite(gb[j]):
-        return float(xa[j])
-    return float(min(max(xa[j] + (-ga[j]) / (gb[j] - ga[j]) * (xb[j] - xa[j]), xa[j]), xb[j]))
+    # the subgradient is monotone and linear between breakpoints: segment 0's kinks, and where a budget meets a
+    # vertex of a side's polyline (both ascending in α0: PY does not increase); it may jump at one (a side's
+    # multiplier jumps where its curve is flat). The root lies between the largest breakpoint where it is
+    # negative and the next one: found in two rounds over the three sorted sets (every k-th breakpoint, then
+    # those between the two found), not a sort of them all. A breakpoint's position carries rounding, so the
+    # one-sided values there are not read at it: the piece's end values are extrapolated from two points inside
+    sets = [z0, (bp - cp.PY) / gp0, (bm - cm.PY) / gm0]
+    xa, xb = lo0, xmax
+    stride = max(int(math.sqrt(sum(v.size for v in sets))), 1)
+    for k in (stride, 1):
+        inner = [v[np.searchsorted(v, xa, "right"):np.searchsorted(v, xb, "left")] for v in sets]
+        pts = np.concatenate([v[k - 1::k] for v in inner])
+        if not pts.size:
+            continue
+        neg = grad(pts, True) < 0
+        if neg.any():
+            xa = float(pts[neg].max())
+        if not neg.all():
+            xb = float(pts[~neg].min())
+    q = np.array([xa + 0.25 * (xb - xa), xa + 0.75 * (xb - xa)])
+    g1, g3 = grad(q, True)
+    slope = (g3 - g1) / (q[1] - q[0])  # a side's multiplier is unbounded where its budget runs out: inf, nan
+    ga, gb = g1 - slope * (q[0] - xa), g3 + slope * (xb - q[1])  # just right of xa, just left of xb
+    ga = ga if np.isfinite(ga) else g1
+    gb = gb if np.isfinite(gb) else g3
+    if ga >= 0 or not np.isfinite(gb):
+        return xa  # the subgradient jumps over zero at xa (or is zero there)
+    if gb < 0:
+        return xb  # it jumps over zero at xb, or is still negative at the largest compliance allowed
+    return float(min(max(xa + (-ga) / (gb - ga) * (xb - xa), xa), xb))
 
 
 def _rms_search(solve_mu, rms, k, mu, scale):
@@ -721,7 +786,7 @@ def _rms_search(solve_mu, rms, k, mu, scale):
 
 
 def solve_arrays(a2, a1, z, w, seg, lo, hi, elongation: Elongation | None = None, rms=(), *, lo_names=None,
-                 hi_names=None, z_sorted: bool = False) -> np.ndarray:
+                 hi_names=None, z_sorted: bool = False, kinks=None) -> np.ndarray:
     r"""Exact smallest minimiser of :math:`\sum_s f_s(\alpha_s)` on a box with elongation and RMS couplings.
 
     :math:`f_s(\alpha) = a_{2s}\alpha^2 + a_{1s}\alpha + \sum_{k: seg_k = s} w_k|\alpha - z_k|`.
@@ -742,6 +807,8 @@ def solve_arrays(a2, a1, z, w, seg, lo, hi, elongation: Elongation | None = None
         The constraint that sets each box end (for the conflicts of an infeasible problem).
     z_sorted : bool, default False
         The kinks ``z`` are already in increasing order (only the stable sort by segment remains).
+    kinks : _Kinks, optional
+        ``z, w, seg`` already grouped (:meth:`_Kinks.grouped`); then they are not sorted again.
 
     Returns
     -------
@@ -767,7 +834,8 @@ def solve_arrays(a2, a1, z, w, seg, lo, hi, elongation: Elongation | None = None
         pair = list(dict.fromkeys([str(lo_names[s]), str(hi_names[s])]))
         raise InfeasibleDesignError(f"segment {s} has no feasible compliance: in conflict: {', '.join(pair)}", pair)
     hi = np.maximum(hi, lo)
-    K = _Kinks(np.asarray(z, dtype=float), np.asarray(w, dtype=float), np.asarray(seg, dtype=np.intp), m, z_sorted)
+    K = kinks if kinks is not None else _Kinks(np.asarray(z, dtype=float), np.asarray(w, dtype=float),
+                                               np.asarray(seg, dtype=np.intp), m, z_sorted)
     unbounded = ~np.isfinite(hi) & (a2 == 0) & (a1 + K.W < 0)
     for q in rms:
         unbounded &= q.p2 == 0
