@@ -408,16 +408,20 @@ class _Kinks:
         out.w, out.W, out.S_right, out.S_left = c * self.w, c * self.W, c * self.S_right, c * self.S_left
         return out
 
-    def s_at(self, x, strict):
-        """Σ w sign(α - z) just right (``strict=False``) or just left (``strict=True``) of α = x, per segment."""
+    def ends(self, lo, hi):
+        """``(s_at(lo, False), s_at(hi, True))`` in one pass: the sign sums and kink counts at a box's ends."""
         if not self.nk:
-            return np.zeros(self.m), np.zeros(self.m, np.intp)
-        below = (self.z < x[self.seg]) if strict else (self.z <= x[self.seg])
-        k = np.add.reduceat(below, self.start[self.cnt > 0]) if np.any(self.cnt) else np.zeros(0)
-        n_below = np.zeros(self.m, np.intp)
-        n_below[self.cnt > 0] = k
-        idx = np.minimum(self.start + n_below, self.nk - 1)
-        return np.where(n_below < self.cnt, self.S_left[idx], self.W), n_below
+            zero = np.zeros(self.m), np.zeros(self.m, np.intp)
+            return zero, zero
+        below = np.empty((2, self.nk), bool)
+        np.less_equal(self.z, lo[self.seg], out=below[0])
+        np.less(self.z, hi[self.seg], out=below[1])
+        has = self.cnt > 0
+        n = np.zeros((2, self.m), np.intp)
+        n[:, has] = np.add.reduceat(below, self.start[has], axis=1)
+        idx = np.minimum(self.start + n, self.nk - 1)
+        S = np.where(n < self.cnt, self.S_left[idx], self.W)
+        return (S[0], n[0]), (S[1], n[1])
 
     def argmin(self, A2, A1, lo, hi):
         """Smallest minimiser of A2 α² + A1 α + Σ w|α - z| on [lo, hi], every segment at once."""
@@ -445,7 +449,7 @@ class _Curve:
     r"""The coupling :math:`C(\lambda) = \sum_s g_s\alpha_s(\lambda)` of one side, as an exact polyline.
 
     Built for the segments ``segs`` (``g > 0``, finite ``lo < hi``); ``ends`` is
-    ``(K.s_at(lo, False), K.s_at(hi, True))``, shared by both sides. Each segment's kinks inside its
+    ``K.ends(lo, hi)``, shared by both sides. Each segment's kinks inside its
     box, framed by the box ends (kinks of infinite weight), give the multiplier thresholds
     ``mu_p = -d⁺/g`` (the minimiser arrives at the kink) and ``mu_m = -d⁻/g`` (it leaves it),
     non-increasing along the segment's block.
@@ -640,7 +644,7 @@ def _coupled(K, A2, A1, lo, top, el, lo_names, shared):
     gp, gm = el.g_plus, el.g_minus
     # a positive multiplier only lowers a minimiser: the box of each side's curve is [lo, α(0)]
     alpha = top.copy()
-    ends = (K.s_at(lo, strict=False), K.s_at(top, strict=True))
+    ends = K.ends(lo, top)
     over_p, over_m = gp @ top > e * (1 + _TIGHT), gm @ top > e * (1 + _TIGHT)
     if over_p != over_m:  # one side over its bound: its coupling alone, the other's multiplier zero if it then holds
         g, other = (gp, gm) if over_p else (gm, gp)
@@ -715,11 +719,13 @@ def _shared_compliance(K, A2, A1, lo, hi, s0, gp0, gm0, sides, el, lo_names):
     xa, xb = lo0, xmax
     stride = max(int(math.sqrt(sum(v.size for v in sets))), 1)
     for k in (stride, 1):
-        inner = [v[np.searchsorted(v, xa, "right"):np.searchsorted(v, xb, "left")] for v in sets]
-        pts = np.concatenate([v[k - 1::k] for v in inner])
+        inner = [v[v.searchsorted(xa, "right"):v.searchsorted(xb, "left")] for v in sets]
+        pts = np.concatenate([[lo0]] + [v[k - 1::k] for v in inner]) if k > 1 else np.concatenate(inner)
         if not pts.size:
             continue
         neg = grad(pts, True) < 0
+        if k > 1 and not neg[0]:
+            return lo0  # non-negative just right of the lower bound: the optimum is at it
         if neg.any():
             xa = float(pts[neg].max())
         if not neg.all():
