@@ -29,6 +29,9 @@ __all__ = ["Segmentation", "segmentation"]
 
 #: At most this many breakpoint sets are kept per trajectory (the oldest is dropped).
 _KEEP = 8
+_PAIRS = np.triu_indices(5)  # the Gram matrix is symmetric: its distinct entries, and where each full entry is
+_FULL = np.array([[np.flatnonzero((_PAIRS[0] == min(k, q)) & (_PAIRS[1] == max(k, q)))[0] for q in range(5)]
+                  for k in range(5)]).ravel()
 
 
 class Segmentation:
@@ -71,10 +74,9 @@ class Segmentation:
         self.starts = (np.cumsum(cnt) - cnt)[self.full]
         S = trajectory_sums(traj)
         Xs = S.X[:, self.order]
-        prod = (Xs[:, None, :] * Xs[None, :, :]).reshape(25, -1)
-        self.gram = np.zeros((m, 25))
-        if tau.size:
-            self.gram[self.full] = np.add.reduceat(prod, self.starts, axis=1).T
+        upper = np.zeros((m, _PAIRS[0].size))  # the 15 distinct products X_k X_l (k <= l), summed per segment
+        upper[self.full] = np.add.reduceat(Xs[_PAIRS[0]] * Xs[_PAIRS[1]], self.starts, axis=1).T
+        self.gram = upper[:, _FULL]
         kseg = seg[S.z_order]
         korder = np.argsort(kseg.astype(small), kind="stable")  # (segment, z): z is already increasing
         self.kink_segment = kseg[korder]
