@@ -55,11 +55,14 @@ def segment_matrix(torque_nm, breakpoints_nm) -> np.ndarray:
         Increasing segment breakpoints [N·m].
     """
     tau, b = _torque_array(torque_nm), _breakpoints(breakpoints_nm)
-    m = b.size - 1
-    idx = np.clip(np.searchsorted(b, tau, side="right") - 1, 0, m - 1)
-    S = np.zeros((tau.size, m))
-    S[np.arange(tau.size), idx] = 1.0
+    S = np.zeros((tau.size, b.size - 1))
+    S[np.arange(tau.size), _segment_index(tau, b)] = 1.0
     return S
+
+
+def _segment_index(tau: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Segment ``0 … m-1`` of each validated torque (the outer segments extend to ±inf)."""
+    return np.searchsorted(b[1:-1], tau, side="right")
 
 
 def elongation_matrix(torque_nm, breakpoints_nm) -> np.ndarray:
@@ -251,7 +254,7 @@ class PiecewiseLinearSpring:
         torque_nm : float or array_like
             Spring torque [N·m], scalar or 1-D.
         """
-        return segment_matrix(torque_nm, self.breakpoints_nm) @ self.compliances_rad_per_nm
+        return self.compliances_rad_per_nm[_segment_index(_torque_array(torque_nm), self.breakpoints_nm)]
 
     def elongation_rad(self, torque_nm) -> np.ndarray:
         """Elongation :math:`\\delta_s(\\tau)` [rad], zero at zero torque.
@@ -260,8 +263,18 @@ class PiecewiseLinearSpring:
         ----------
         torque_nm : float or array_like
             Spring torque [N·m], scalar or 1-D.
+
+        Notes
+        -----
+        Row ``i`` of :func:`elongation_matrix` times the compliances, evaluated in O(1) per torque:
+        the elongation is linear with slope :math:`\\alpha_k` on the segment :math:`k` that holds
+        :math:`\\tau`, so :math:`\\delta_s(\\tau) = \\delta_s(b_k) + \\alpha_k(\\tau - b_k)` with the
+        breakpoints' elongations from the matrix.
         """
-        return elongation_matrix(torque_nm, self.breakpoints_nm) @ self.compliances_rad_per_nm
+        tau, b, a = _torque_array(torque_nm), self.breakpoints_nm, self.compliances_rad_per_nm
+        k = _segment_index(tau, b)
+        left = b[:-1]
+        return (_elongation_matrix(left, b) @ a)[k] + a[k] * (tau - left[k])
 
     def elongation_matrix(self, torque_nm) -> np.ndarray:
         """``A`` with ``elongation_rad(τ) = A @ compliances`` (see :func:`elongation_matrix`).

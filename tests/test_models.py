@@ -163,6 +163,24 @@ def test_non_periodic_smoothing_differentiator():
         sd.energy_convex(tr, sd.ActuatorParams.table_i(), 0.01)
 
 
+@settings(max_examples=150, deadline=None)
+@given(st.lists(st.floats(-50, 50), min_size=2, max_size=9, unique=True),
+       st.lists(st.floats(0, 0.05), min_size=8, max_size=8),
+       st.lists(st.floats(-80, 80), min_size=1, max_size=30), st.booleans())
+def test_piecewise_spring_evaluation_agrees_with_its_matrices(b, a, tau, zero):
+    """elongation_rad (O(1) per torque, from the breakpoints' elongations) = elongation_matrix @ α, and
+    compliance_at = segment_matrix @ α, at any torque (breakpoints, zero and beyond the outer ones included)."""
+    b = sorted(set(b) | ({0.0} if zero else set()))
+    if len(b) < 2 or np.min(np.diff(b)) < 1e-6:
+        return
+    sp = sd.PiecewiseLinearSpring(b, a[:len(b) - 1])
+    tau = np.array(tau + b + [0.0])
+    ref = elongation_matrix(tau, sp.breakpoints_nm) @ sp.compliances_rad_per_nm
+    np.testing.assert_allclose(sp.elongation_rad(tau), ref, rtol=1e-12, atol=1e-13 * (1 + np.abs(ref).max()))
+    assert sp.elongation_rad(np.array([0.0]))[0] == 0.0
+    np.testing.assert_array_equal(sp.compliance_at(tau), sd.springs.segment_matrix(tau, b) @ sp.compliances_rad_per_nm)
+
+
 def test_piecewise_spring_elongation_and_inverse():
     sp = sd.PiecewiseLinearSpring([-4.0, -1.0, 2.0, 5.0], [0.01, 0.02, 0.005])
     tau = np.array([-6.0, -2.0, -0.5, 0.0, 1.0, 3.0, 6.0])

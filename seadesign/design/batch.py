@@ -32,7 +32,7 @@ from .._checks import MAX_MAGNITUDE, as_array, as_int
 from ..energy import _coulomb_weights, eq9_quadratic_sums
 from ..model import _power, _sign, motor_affine  # the package-internal (unchecked) kernels of eqs. 1 and 8
 from ..parameters import ActuatorParams
-from ..springs import _elongation_matrix
+from ..springs import _elongation_matrix, _segment_index
 from .constraints import ElongationLimit, VelocityLimit, sample_intervals
 from .core import build_constraints
 from .errors import InfeasibleDesignError, SolverError
@@ -386,7 +386,7 @@ def _nonlinear(tasks, actuator, r, cons, lower, upper, b) -> BatchDesigns:
         tr, wt = t.trajectory, t.weight
         dt = tr.dt_s
         tau, qd, td = tr.torque_nm, tr.velocity_rad_per_s, tr.torque_rate_nm_per_s
-        seg = np.searchsorted(b[1:-1], tau, side="right")
+        seg = _segment_index(tau, b)
         E = np.zeros((m, tau.size))
         E[seg, np.arange(tau.size)] = 1.0  # segment membership: per-segment sums are E @ (per-sample products)
 

@@ -11,7 +11,6 @@ Trajectories are validated when they are built and trusted here.
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -185,6 +184,20 @@ def resolve_breakpoints(tasks, segments: int, breakpoints_nm=None):
     return b if segments > 1 else None
 
 
+class _Once:
+    """``f(*args)``, computed on the first call and kept (shared by a task's scenarios)."""
+
+    __slots__ = ("f", "args", "value")
+
+    def __init__(self, f, *args):
+        self.f, self.args, self.value = f, args, None
+
+    def __call__(self):
+        if self.value is None:
+            self.value = self.f(*self.args)
+        return self.value
+
+
 def _scaled(a: Affine, s: float) -> Affine:
     return a if s == 1.0 else Affine(a.offset, s * a.slope)
 
@@ -271,7 +284,7 @@ class DesignProblem:
             act = task.actuator or actuator
             traj = task.trajectory
             parts = motor_affine(traj, act)
-            coef = functools.cache(functools.partial(coefficients_from_affine, traj, act, parts))
+            coef = _Once(coefficients_from_affine, traj, act, parts)
             tau = traj.torque_nm
             if breakpoints is None:
                 seg = grouping = None

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..springs import _elongation_matrix
+from ..springs import _elongation_matrix, _segment_index
 
 __all__ = ["Segmentation", "segmentation"]
 
@@ -66,7 +66,7 @@ class Segmentation:
 
         self.m = m = breakpoints.size - 1
         tau = traj.torque_nm
-        self.segment = seg = np.searchsorted(breakpoints[1:-1], tau, side="right")
+        self.segment = seg = _segment_index(tau, breakpoints)
         small = np.int16 if m < 2**15 else np.intp  # a stable radix sort for 16-bit keys
         self.order = np.argsort(seg.astype(small), kind="stable")
         self.count = cnt = np.bincount(seg, minlength=m)

@@ -94,6 +94,7 @@ tight.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -160,6 +161,16 @@ class Elongation:
     g_minus: np.ndarray
     bound: float
     name: str = "max_elongation_rad"
+
+    @functools.cached_property
+    def rows(self) -> np.ndarray:
+        """``(2, m)``: ``g_plus`` and ``g_minus`` stacked (both couplings in one product)."""
+        return np.array([self.g_plus, self.g_minus])
+
+    @functools.cached_property
+    def shared(self) -> np.ndarray:
+        """The segments both couplings weigh (at most the one that straddles zero)."""
+        return np.flatnonzero((self.g_plus > 0) & (self.g_minus > 0))
 
 
 @dataclass(frozen=True)
@@ -623,14 +634,13 @@ def _elongation_solve(K, A2, A1, lo, hi, el, lo_names):
     if el is None:
         return alpha
     e = el.bound
-    gp, gm = el.g_plus, el.g_minus
-    if gp @ alpha <= e * (1 + _TIGHT) and gm @ alpha <= e * (1 + _TIGHT):
+    if np.all(el.rows @ alpha <= e * (1 + _TIGHT)):
         return alpha
-    for g in (gp, gm):
-        if g @ lo > e * (1 + _TIGHT):
+    for g, at_lo in zip(el.rows, el.rows @ lo):
+        if at_lo > e * (1 + _TIGHT):
             raise InfeasibleDesignError(f"{el.name}={e:g} cannot be met even at the smallest compliances",
                                         _conflicts(el.name, lo_names, (g > 0) & (lo > 0)))
-    shared = np.flatnonzero((gp > 0) & (gm > 0))
+    shared = el.shared
     if shared.size > 1:
         raise SolverError("the elongation couplings share more than one segment", "not_separable")
     # the curves divide by zero curvature and meet infinite multipliers where a budget runs out: both handled
@@ -671,8 +681,9 @@ def _coupled(K, A2, A1, lo, top, el, lo_names, shared):
         sides = [(cv, b - g[s0] * alpha[s0]) for (cv, b), g in zip(sides, (gp, gm))]
     for cv, b in sides:
         alpha[cv.segs] = cv.meet(b)
-    for g in (gp, gm):
-        _take_back(alpha, g, e, lo)
+    if np.any(el.rows @ alpha > e):
+        for g in (gp, gm):
+            _take_back(alpha, g, e, lo)
     return alpha
 
 
