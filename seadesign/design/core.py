@@ -23,7 +23,7 @@ import numpy as np
 from .._checks import as_float, as_int, as_nonnegative, as_positive
 from ..parameters import ActuatorParams
 from ..springs import LinearSpring, PiecewiseLinearSpring, as_spring
-from . import convex, exact, linear
+from . import convex, exact, linear, piecewise
 from .constraints import ElongationLimit, PowerBound, TorqueLimit, VelocityLimit, VoltageLimit
 from .drive_limits import CurrentLimit, InductiveVoltageLimit, RmsCurrentLimit
 from .errors import SolverError
@@ -298,6 +298,18 @@ def design_spring(
             _check_returned(table, x, x, lower, upper, "exact")
             return SpringDesign(LinearSpring._trusted(x), obj.labels, task.weight * value, table, "exact",
                                 "piecewise-quadratic", "optimal", elapsed, tasks, actuator, not flat)
+    if (segments > 1 and method != "cvxpy" and len(tasks) == 1 and scales == [1.0] and aggregate == "sum"
+            and obj.energy_only):
+        t0 = time.perf_counter()
+        task = tasks[0]
+        one = piecewise.solve(task.trajectory, task.actuator or actuator, obj, cons, lower, upper, breakpoints)
+        if one is not None:  # the one-pass path (seadesign.design.piecewise)
+            alpha, table, value, flat = one
+            elapsed = time.perf_counter() - t0
+            _check_returned(table, float(np.min(alpha)), float(np.max(alpha)), lower, upper, "exact")
+            return SpringDesign(PiecewiseLinearSpring._trusted(breakpoints, alpha), obj.labels, task.weight * value,
+                                table, "exact", "separable", "optimal", elapsed, tasks, actuator,
+                                False if flat else None)
     problem = DesignProblem(tasks, actuator, segments, breakpoints, scales, aggregate)
 
     t0 = time.perf_counter()

@@ -237,5 +237,9 @@ def solve(traj, actuator, objective, constraints, lower, upper):
             i = int(np.searchsorted(S.zs, x))
         cum, cumz = S.cum_abs_td, S.cum_abs_tdz
         value += c * (x * (2.0 * float(cum[i]) - S.total_abs_td) - (2.0 * float(cumz[i]) - S.total_abs_tdz))
-    flat = not S.moving and not np.any(A.slopes[1] @ S.X)  # no torque rate and no γ1: nothing depends on α
-    return x, table, float(value), flat
+    return x, table, float(value), is_flat(S, A)
+
+
+def is_flat(S, A) -> bool:
+    """No torque rate and no γ1 (eq. 1's slope): no compliance changes anything (``S``, ``A``: the cached terms)."""
+    return not S.moving and not np.any(A.slopes[1] @ S.X)

@@ -51,6 +51,8 @@ class Segmentation:
         Segments that hold a sample.
     starts : ndarray of int
         Start of each non-empty segment's run in ``order`` (for ``ufunc.reduceat``).
+    channels : ndarray, shape (5, n)
+        The load channels (:data:`seadesign.model.CHANNELS`) of the samples in ``order``.
     gram : ndarray, shape (m, 25)
         Per-segment Gram matrix of the load channels, flattened row-major [product of the channels' units].
     kink_z, kink_abs_rate : ndarray
@@ -73,7 +75,7 @@ class Segmentation:
         self.full = cnt > 0
         self.starts = (np.cumsum(cnt) - cnt)[self.full]
         S = trajectory_sums(traj)
-        Xs = S.X[:, self.order]
+        self.channels = Xs = S.X[:, self.order]
         upper = np.zeros((m, _PAIRS[0].size))  # the 15 distinct products X_k X_l (k <= l), summed per segment
         upper[self.full] = np.add.reduceat(Xs[_PAIRS[0]] * Xs[_PAIRS[1]], self.starts, axis=1).T
         self.gram = upper[:, _FULL]
@@ -83,7 +85,7 @@ class Segmentation:
         self.kink_z = S.zs[korder]
         self.kink_abs_rate = S.abs_td[korder]
         self.elongation_rows = _elongation_matrix(np.array([tau.min(), tau.max()]), breakpoints)
-        for a in (self.segment, self.order, self.count, self.full, self.starts, self.gram, self.kink_segment,
+        for a in (self.channels, self.segment, self.order, self.count, self.full, self.starts, self.gram, self.kink_segment,
                   self.kink_z, self.kink_abs_rate, self.elongation_rows):
             a.flags.writeable = False  # shared by every design on this trajectory
         self.cache = {}  # the solvers' own derived data (e.g. the kinks' cumulative sums)

@@ -170,7 +170,7 @@ class Elongation:
     @functools.cached_property
     def shared(self) -> np.ndarray:
         """The segments both couplings weigh (at most the one that straddles zero)."""
-        return np.flatnonzero((self.g_plus > 0) & (self.g_minus > 0))
+        return ((self.g_plus > 0) & (self.g_minus > 0)).nonzero()[0]
 
 
 @dataclass(frozen=True)
@@ -238,40 +238,66 @@ def _energy_terms(problem, obj):
 
 
 def _energy_terms_one_pass(problem, obj):
-    """:func:`_energy_terms` for one task at scale 1 with a constant Coulomb level, from cached sums.
+    """:func:`_energy_terms` for one task at scale 1 with a constant Coulomb level (:func:`segment_energy`), plus
+    the kinks as a :class:`_Kinks`; None when this does not apply."""
+    if len(problem.scenarios) != 1 or problem.scenarios[0].scale != 1.0:
+        return None
+    sc = problem.scenarios[0]
+    if sc.actuator.gear_load_coulomb_fraction:
+        return None
+    heat_w, coulomb_w = (sc.weight * w for w in obj.energy_weights)
+    a2, a1, a0, K = segment_energy(sc.segmentation, sc.traj, sc.actuator, heat_w, coulomb_w)
+    if K is None:
+        return a2, a1, np.zeros(0), np.zeros(0), np.zeros(0, np.intp), a0, None
+    return a2, a1, K.z, K.w, K.seg, a0, K
+
+
+def segment_energy(grouping, traj, actuator, heat_w: float, coulomb_w: float):
+    r"""Eq. 9 of one task split by segment, from cached sums: ``(a2, a1, a0, kinks)``.
 
     The smooth part of eq. 9 in segment :math:`s` is the linear spring's quadratic form
     (:func:`seadesign.energy.eq9_quadratic_sums` on the channels' unit basis, cached per actuator
     by :mod:`seadesign.design.linear`) of the segment's Gram matrix of the load channels; the
     kinks in (segment, z) order and their unit-weight sums are the trajectory's own
-    (:mod:`seadesign.design.segmentation`). Returns the terms and the kinks as a :class:`_Kinks`,
-    or None when this does not apply.
+    (:mod:`seadesign.design.segmentation`), scaled by the Coulomb weight.
+
+    Parameters
+    ----------
+    grouping : Segmentation
+        The trajectory's segment structure.
+    traj : LoadTrajectory
+        The task.
+    actuator : ActuatorParams
+        Motor and transmission, with a constant Coulomb level.
+    heat_w, coulomb_w : float
+        Weights of eq. 9 and of its Coulomb part (:attr:`WeightedObjective.energy_weights`, times the task's).
+
+    Returns
+    -------
+    a2, a1 : ndarray, shape (m,)
+        Per-segment coefficients [J·(N·m/rad)², J·N·m/rad].
+    a0 : float
+        The constant [J].
+    kinks : _Kinks or None
+        The Coulomb kinks and their weights (None without Coulomb friction).
     """
     from .linear import _TAU, _QD, _actuator_terms, trajectory_sums
 
-    if len(problem.scenarios) != 1 or problem.scenarios[0].scale != 1.0:
-        return None
-    sc = problem.scenarios[0]
-    act = sc.actuator
-    if act.gear_load_coulomb_fraction:
-        return None
-    heat_w, coulomb_w = (sc.weight * w for w in obj.energy_weights)
-    grouping, S, A = sc.segmentation, trajectory_sums(sc.traj), _actuator_terms(act)
+    S, A = trajectory_sums(traj), _actuator_terms(actuator)
     dt = S.dt
     quad = grouping.gram @ A.quad.T  # (m, 3): eq. 9's a2, a1, a0 per segment, per unit weight, without Δt
     f = heat_w * dt
     a2, a1 = f * quad[:, 0], f * quad[:, 1]
-    a0 = f * (float(quad[:, 2].sum()) - float(S.gram[_TAU, _QD]) / act.gear_efficiency)
+    a0 = f * (float(quad[:, 2].sum()) - float(S.gram[_TAU, _QD]) / actuator.gear_efficiency)
     c = coulomb_w * dt * A.abs_weight
     if not c > 0:
-        return a2, a1, np.zeros(0), np.zeros(0), np.zeros(0, np.intp), a0, None
+        return a2, a1, a0, None
     a0 += coulomb_w * dt * A.heat_w * S.n + c * S.still_abs_qd
     unit = grouping.cache.get("kinks")
     if unit is None:
         unit = grouping.cache["kinks"] = _Kinks.grouped(grouping.kink_z, grouping.kink_abs_rate,
-                                                        grouping.kink_segment, problem.m)
-    K = unit.scaled(c)
-    return a2, a1, K.z, K.w, K.seg, a0, K
+                                                        grouping.kink_segment, grouping.m)
+    return a2, a1, a0, unit.scaled(c)
 
 
 def _z_order(sc):
@@ -300,31 +326,55 @@ def _box(problem, cons, lower, upper):
         for sc in problem.scenarios:
             part = con.sample_bounds(sc)
             lo_i, hi_i = sample_intervals(part.slope, part.offset, b)
-            if np.any(lo_i == math.inf):  # a sample that does not depend on the compliance exceeds the bound
-                raise InfeasibleDesignError(f"{con.name}={b:g} cannot be met by any compliance (a sample whose "
-                                            "value does not depend on the compliance exceeds it)", [con.name])
+            _check_reachable(con, lo_i)
             grouping = sc.segmentation
-            seg_lo = grouping.reduce(np.maximum, lo_i, -math.inf)
-            seg_hi = grouping.reduce(np.minimum, hi_i, math.inf)
-            up = seg_lo > lo
-            lo[up], lo_by[up] = seg_lo[up], k
-            dn = seg_hi < hi
-            hi[dn], hi_by[dn] = seg_hi[dn], k
+            _tighten(lo, hi, lo_by, hi_by, grouping.reduce(np.maximum, lo_i, -math.inf),
+                     grouping.reduce(np.minimum, hi_i, math.inf), k)
     names = np.array(names, dtype=object)
     return lo, hi, names[lo_by], names[hi_by]
 
 
-def _elongation(problem, con) -> Elongation:
-    one = len(problem.scenarios) == 1 and problem.scenarios[0].scale == 1.0
-    g = problem.scenarios[0].segmentation.cache.get("elongation") if one else None
+def _check_reachable(con, lo_i):
+    """A sample whose value does not depend on the compliance and exceeds the bound (interval ``[inf, -inf]``)."""
+    if (lo_i == math.inf).any():
+        raise InfeasibleDesignError(f"{con.name}={con.bound:g} cannot be met by any compliance (a sample whose "
+                                    "value does not depend on the compliance exceeds it)", [con.name])
+
+
+def _tighten(lo, hi, lo_by, hi_by, seg_lo, seg_hi, k):
+    """Narrow the box ``[lo, hi]`` to one limit's per-segment interval, recording limit ``k`` where it sets an end."""
+    up = seg_lo > lo
+    lo[up], lo_by[up] = seg_lo[up], k
+    dn = seg_hi < hi
+    hi[dn], hi_by[dn] = seg_hi[dn], k
+
+
+def elongation_couplings(grouping, con) -> Elongation:
+    """The two elongation couplings of one task at scale 1 (its segmentation's rows, kept with it).
+
+    Parameters
+    ----------
+    grouping : Segmentation
+        The task's segment structure.
+    con : ElongationLimit
+        The limit.
+    """
+    g = grouping.cache.get("elongation")
     if g is None:
-        rows = np.concatenate([sc.elongation_rows for sc in problem.scenarios])
-        g = np.max(np.maximum(rows, 0.0), axis=0), np.max(np.maximum(-rows, 0.0), axis=0)
-        if one:  # the trajectory's own couplings, kept with its segmentation
-            for v in g:
-                v.flags.writeable = False
-            problem.scenarios[0].segmentation.cache["elongation"] = g
+        rows = grouping.elongation_rows
+        g = np.maximum(rows[1], 0.0), np.maximum(-rows[0], 0.0)  # the largest torque, and the smallest
+        for v in g:
+            v.flags.writeable = False
+        grouping.cache["elongation"] = g
     return Elongation(*g, con.bound, con.name)
+
+
+def _elongation(problem, con) -> Elongation:
+    if len(problem.scenarios) == 1 and problem.scenarios[0].scale == 1.0:
+        return elongation_couplings(problem.scenarios[0].segmentation, con)
+    rows = np.concatenate([sc.elongation_rows for sc in problem.scenarios])
+    return Elongation(np.max(np.maximum(rows, 0.0), axis=0), np.max(np.maximum(-rows, 0.0), axis=0), con.bound,
+                      con.name)
 
 
 def _rms_bounds(problem, con):
@@ -400,9 +450,9 @@ class _Kinks:
         self.z, self.w, self.seg = z, w, seg
         self.nk = self.z.size
         self.cnt = np.bincount(self.seg, minlength=m)
-        ends = np.cumsum(self.cnt)
+        ends = np.add.accumulate(self.cnt)
         self.start = ends - self.cnt
-        c0 = np.concatenate([[0.0], np.cumsum(self.w)])
+        c0 = np.concatenate([[0.0], np.add.accumulate(self.w)])
         self.W = c0[ends] - c0[self.start]  # total weight per segment
         # Σ w sign(α - z) just right of each kink, and just left of it (the previous kink's right value)
         self.S_right = 2 * (c0[1:] - c0[self.start][self.seg]) - self.W[self.seg]
@@ -478,19 +528,19 @@ class _Curve:
         ns = segs.size
         k_in = (n_lt - n_le)[segs]  # kinks strictly inside the box: a contiguous run of each segment
         kb = k_in + 2
-        top = np.cumsum(kb)
+        top = np.add.accumulate(kb)
         off = top - kb
         N = int(top[-1]) if ns else 0
-        j = np.repeat(np.arange(ns), kb)
+        j = np.arange(ns).repeat(kb)
         x, Sl, Sr = np.empty(N), np.empty(N), np.empty(N)
         first, last = off, top - 1
         x[first], Sr[first], Sl[first] = lo[segs], S_lo[segs], 0.0
         x[last], Sl[last], Sr[last] = hi[segs], S_hi[segs], 0.0
         tot = N - 2 * ns
         if tot:
-            run = np.arange(tot) - np.repeat(np.cumsum(k_in) - k_in, k_in)
-            src = np.repeat((K.start + n_le)[segs], k_in) + run
-            dst = np.repeat(first + 1, k_in) + run
+            run = np.arange(tot) - (np.add.accumulate(k_in) - k_in).repeat(k_in)
+            src = (K.start + n_le)[segs].repeat(k_in) + run
+            dst = (first + 1).repeat(k_in) + run
             x[dst], Sl[dst], Sr[dst] = K.z[src], K.S_left[src], K.S_right[src]
         a2, a1 = A2[segs], A1[segs]
         gj = gs[j]
@@ -517,7 +567,7 @@ class _Curve:
         dB[0::2] = -dB[1::2]
         J[0::2] = jump[::-1]
         # the sides' events are contiguous (in reverse side order): split them by the kept counts
-        kept = np.concatenate([[0], np.cumsum(keep)])
+        kept = np.concatenate([[0], np.add.accumulate(keep, dtype=np.intp)])
         out, curves, s0 = [], [], 0
         for (g, _), size in zip(sides, sizes):
             cv = object.__new__(cls)
@@ -541,7 +591,7 @@ class _Curve:
 
     def _polyline(self, lam, dB, J, B0):
         r""":math:`C(\lambda)` through its events (multiplier, slope change, jump), from :math:`C(0)`."""
-        order = np.argsort(lam, kind="stable")  # merges the blocks' sorted runs
+        order = lam.argsort(kind="stable")  # merges the blocks' sorted runs
         lam, dB, J = lam[order], dB[order], J[order]
         ne = lam.size
         PY = np.empty(2 * ne + 1)
@@ -549,12 +599,12 @@ class _Curve:
         if ne:
             B_before = np.empty(ne)
             B_before[0] = B0
-            np.cumsum(dB[:-1], out=B_before[1:])
+            np.add.accumulate(dB[:-1], out=B_before[1:])
             B_before[1:] += B0
             step = np.empty(ne)
             step[0] = lam[0]
             np.subtract(lam[1:], lam[:-1], out=step[1:])
-            after = np.cumsum(B_before * step + J)
+            after = np.add.accumulate(B_before * step + J)
             after += self.C0
             PY[1::2], PY[2::2] = after - J, after
         self.PY = np.maximum(np.minimum.accumulate(PY), self.Cmin)  # non-increasing, down to Σ g lo
@@ -574,7 +624,7 @@ class _Curve:
     def lam_min(self, b):
         r"""Smallest multiplier with :math:`C(\lambda) \le b` (0 when ``b >= C(0)``), for an array of budgets."""
         b = np.asarray(b, dtype=float)
-        i = np.minimum(np.searchsorted(self._nPY, -b, "left"), self.PY.size - 1)
+        i = np.minimum(self._nPY.searchsorted(-b, "left"), self.PY.size - 1)
         i0 = np.maximum(i - 1, 0)
         y0 = self.PY[i0]
         d = y0 - self.PY[i]
@@ -584,7 +634,7 @@ class _Curve:
     def lam_max(self, b):
         r"""Largest multiplier with :math:`C(\lambda) \ge b` (0 when ``b > C(0)``, inf when ``b <= Σ g lo``)."""
         b = np.asarray(b, dtype=float)
-        i = np.searchsorted(self._nPY, -b, "right") - 1
+        i = self._nPY.searchsorted(-b, "right") - 1
         last = self.PY.size - 1
         i0 = np.minimum(np.maximum(i, 0), last)
         i1 = np.minimum(i0 + 1, last)
@@ -620,7 +670,7 @@ class _Curve:
         """Newton step on the current piece, or to the neighbouring vertex where the piece is flat."""
         if slope < 0:
             return max(lam + gap / slope, 0.0)
-        k = np.searchsorted(self.PL, lam, "right" if up else "left")
+        k = self.PL.searchsorted(lam, "right" if up else "left")
         return float(self.PL[min(k, self.PL.size - 1)] if up else self.PL[max(k - 1, 0)])
 
 
@@ -634,7 +684,7 @@ def _elongation_solve(K, A2, A1, lo, hi, el, lo_names):
     if el is None:
         return alpha
     e = el.bound
-    if np.all(el.rows @ alpha <= e * (1 + _TIGHT)):
+    if (el.rows @ alpha <= e * (1 + _TIGHT)).all():
         return alpha
     for g, at_lo in zip(el.rows, el.rows @ lo):
         if at_lo > e * (1 + _TIGHT):
@@ -662,7 +712,7 @@ def _coupled(K, A2, A1, lo, top, el, lo_names, shared):
         free = sup & (lo < top)
         fixed = float(g[sup & ~free] @ lo[sup & ~free])
         one = alpha.copy()
-        cv, = _Curve.build(K, A2, A1, lo, top, [(g, np.flatnonzero(free))], ends)
+        cv, = _Curve.build(K, A2, A1, lo, top, [(g, free.nonzero()[0])], ends)
         one[cv.segs] = cv.meet(e - fixed)
         _take_back(one, g, e, lo)
         if other @ one <= e * (1 + _TIGHT):  # KKT: this side tight with its multiplier, the other slack with none
@@ -673,7 +723,7 @@ def _coupled(K, A2, A1, lo, top, el, lo_names, shared):
         sup[shared] = False
         free = sup & (lo < top)
         budgets.append(e - float(g[sup & ~free] @ lo[sup & ~free]))
-        parts.append((g, np.flatnonzero(free)))
+        parts.append((g, free.nonzero()[0]))
     sides = list(zip(_Curve.build(K, A2, A1, lo, top, parts, ends), budgets))
     if shared.size:
         s0 = int(shared[0])
@@ -681,7 +731,7 @@ def _coupled(K, A2, A1, lo, top, el, lo_names, shared):
         sides = [(cv, b - g[s0] * alpha[s0]) for (cv, b), g in zip(sides, (gp, gm))]
     for cv, b in sides:
         alpha[cv.segs] = cv.meet(b)
-    if np.any(el.rows @ alpha > e):
+    if (el.rows @ alpha > e).any():
         for g in (gp, gm):
             _take_back(alpha, g, e, lo)
     return alpha
@@ -712,10 +762,10 @@ def _shared_compliance(K, A2, A1, lo, hi, s0, gp0, gm0, sides, el, lo_names):
         return lo0
     a, s = K.start[s0], K.cnt[s0]
     z0, w0 = K.z[a:a + s], K.w[a:a + s]
-    cw = np.concatenate([[0.0], np.cumsum(w0)])
+    cw = np.concatenate([[0.0], np.add.accumulate(w0)])
 
     def grad(x, right):
-        df = 2 * A2[s0] * x + A1[s0] + 2 * cw[np.searchsorted(z0, x, "right" if right else "left")] - cw[-1]
+        df = 2 * A2[s0] * x + A1[s0] + 2 * cw[z0.searchsorted(x, "right" if right else "left")] - cw[-1]
         if right:
             return df + gp0 * cp.lam_max(bp - gp0 * x) + gm0 * cm.lam_max(bm - gm0 * x)
         return df + gp0 * cp.lam_min(bp - gp0 * x) + gm0 * cm.lam_min(bm - gm0 * x)
@@ -846,7 +896,7 @@ def solve_arrays(a2, a1, z, w, seg, lo, hi, elongation: Elongation | None = None
     lo_names = np.full(m, _LOWER, dtype=object) if lo_names is None else np.asarray(lo_names, dtype=object)
     hi_names = np.full(m, _UPPER, dtype=object) if hi_names is None else np.asarray(hi_names, dtype=object)
     bad = lo > hi + _TIGHT * np.maximum(np.abs(lo), np.where(np.isfinite(hi), np.abs(hi), 0.0))
-    if np.any(bad):
+    if bad.any():
         s = int(np.flatnonzero(bad)[0])
         pair = list(dict.fromkeys([str(lo_names[s]), str(hi_names[s])]))
         raise InfeasibleDesignError(f"segment {s} has no feasible compliance: in conflict: {', '.join(pair)}", pair)
@@ -856,7 +906,7 @@ def solve_arrays(a2, a1, z, w, seg, lo, hi, elongation: Elongation | None = None
     unbounded = ~np.isfinite(hi) & (a2 == 0) & (a1 + K.W < 0)
     for q in rms:
         unbounded &= q.p2 == 0
-    if np.any(unbounded):
+    if unbounded.any():
         raise ValueError(f"the objective is unbounded below: segment {int(np.flatnonzero(unbounded)[0])} decreases "
                          "without limit; give it an upper bound")
     for q in rms:  # the smallest value the box allows
