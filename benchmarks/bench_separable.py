@@ -8,9 +8,17 @@ For m = 5, 20, 50, 200 segments and n = 300, 3 000, 30 000 samples:
 coupled through the segment that straddles zero): ``method="exact"``, the CVXPY path's direct QP
 (``method="cvxpy"``: Clarabel on the sparse QP) and the plain CVXPY program
 (``method="cvxpy", solver="CLARABEL"``), with the linear spring (``segments=1``, same limits) for
-scale. Times are medians of
-repeats of the whole call (problem set-up, solve, constraint check; the report is lazy); compare
-the ratios, the machine is shared. The last line is the largest relative objective disagreement.
+scale. Times are medians of repeats of the whole call (problem set-up, solve, constraint check and
+the constraint report; the energies and peaks of the report are computed when first read); compare
+the ratios, the machine is shared. Three times for the exact solver:
+
+* ``exact``: a repeated design on the same trajectory (a design loop over limits or actuators:
+  the trajectory's segment structure, :mod:`seadesign.design.segmentation`, is computed once);
+* ``first``: the first design on a new trajectory (that structure computed in the call);
+* ``+report``: ``exact`` and reading the whole report (``summary()``: eq. 8 and eq. 9 with
+  friction, every peak).
+
+The last line is the largest relative objective disagreement.
 """
 
 from __future__ import annotations
@@ -52,8 +60,9 @@ def main(argv=None):
     act = sd.ActuatorParams.table_i()
     ms = (5, 50) if args.quick else (5, 20, 50, 200)
     ns = (300, 3000) if args.quick else (300, 3000, 30000)
-    print(f"{'m':>4} {'n':>6} {'exact [ms]':>11} {'linear [ms]':>12} {'QP [ms]':>8} {'cvxpy [ms]':>11} "
-          f"{'cvxpy/exact':>12} {'exact/linear':>13} {'exact diff':>12} {'QP diff':>12}")
+    print(f"{'m':>4} {'n':>6} {'exact [ms]':>11} {'first [ms]':>11} {'+report [ms]':>13} {'linear [ms]':>12} "
+          f"{'QP [ms]':>8} {'cvxpy [ms]':>11} {'cvxpy/exact':>12} {'exact/linear':>13} {'exact diff':>12} "
+          f"{'QP diff':>12}")
     rows, worst, worst_qp = [], 0.0, 0.0
     for n in ns:
         tr = trajectory(n)
@@ -64,6 +73,9 @@ def main(argv=None):
             kw = dict(max_velocity_rad_per_s=True, max_elongation_rad=0.6 * float(np.min(np.abs(el))))
             rep = 5 if args.quick else (50 if n <= 3000 else 10)
             t_ex, ex = timed(lambda: design_spring(tr, act, segments=m, **kw), rep)
+            fresh = [trajectory(n) for _ in range(3 if args.quick or n > 3000 else 7)]  # the same data, new objects
+            t_first = statistics.median(timed(lambda: design_spring(f, act, segments=m, **kw), 1)[0] for f in fresh)
+            t_rep, _ = timed(lambda: design_spring(tr, act, segments=m, **kw).summary(), max(rep // 5, 3))
             t_lin, _ = timed(lambda: design_spring(tr, act, **kw), rep)
             t_qp, qp = timed(lambda: design_spring(tr, act, segments=m, method="cvxpy", **kw), rep)
             t_cv, cv = timed(lambda: design_spring(tr, act, segments=m, method="cvxpy", solver="CLARABEL", **kw),
@@ -73,7 +85,8 @@ def main(argv=None):
             diff_qp = (qp.objective_value - cv.objective_value) / abs(cv.objective_value)
             worst, worst_qp = max(worst, abs(diff)), max(worst_qp, abs(diff_qp))
             rows.append((m, n, t_ex, t_lin, t_qp, t_cv))
-            print(f"{m:>4} {n:>6} {1e3 * t_ex:>11.3f} {1e3 * t_lin:>12.3f} {1e3 * t_qp:>8.2f} {1e3 * t_cv:>11.1f} "
+            print(f"{m:>4} {n:>6} {1e3 * t_ex:>11.3f} {1e3 * t_first:>11.3f} {1e3 * t_rep:>13.3f} {1e3 * t_lin:>12.3f} "
+                  f"{1e3 * t_qp:>8.2f} {1e3 * t_cv:>11.1f} "
                   f"{t_cv / t_ex:>12.0f} {t_ex / t_lin:>13.2f} {diff:>12.2e} {diff_qp:>12.2e}", flush=True)
     print(f"largest |objective - objective(CVXPY program)| / |objective(CVXPY program)|: exact {worst:.2e}, "
           f"direct QP {worst_qp:.2e}")

@@ -86,8 +86,8 @@ def _elongation_matrix(tau: np.ndarray, b: np.ndarray) -> np.ndarray:
     lo, hi = b[:-1].copy(), b[1:].copy()
     lo[0], hi[-1] = -np.inf, np.inf
     t = tau[:, None]
-    pos = np.clip(np.minimum(t, hi) - np.maximum(0.0, lo), 0.0, None)
-    neg = np.clip(np.minimum(0.0, hi) - np.maximum(t, lo), 0.0, None)
+    pos = np.maximum(np.minimum(t, hi) - np.maximum(0.0, lo), 0.0)
+    neg = np.maximum(np.minimum(0.0, hi) - np.maximum(t, lo), 0.0)
     return np.where(t >= 0, pos, -neg)
 
 

@@ -61,7 +61,7 @@ class _Sums:
         self.moving = bool(moving.any())
         with np.errstate(divide="ignore", invalid="ignore"):
             z = qd[moving] / td[moving]  # compliance at which the motor rests at each sample (eq. 7)
-        order = np.argsort(z, kind="stable")
+        order = z.argsort()  # ties (equal kinks) in any order: only the order of their sums changes
         self.zs = z[order]
         self.z_order = np.flatnonzero(moving)[order]  # sample indices in increasing z
         self.abs_td = abs_td = np.abs(td[moving])[order]

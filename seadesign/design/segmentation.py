@@ -75,9 +75,14 @@ class Segmentation:
         self.full = cnt > 0
         self.starts = (np.cumsum(cnt) - cnt)[self.full]
         S = trajectory_sums(traj)
-        self.channels = Xs = S.X[:, self.order]
-        upper = np.zeros((m, _PAIRS[0].size))  # the 15 distinct products X_k X_l (k <= l), summed per segment
-        upper[self.full] = np.add.reduceat(Xs[_PAIRS[0]] * Xs[_PAIRS[1]], self.starts, axis=1).T
+        self.channels = Xs = S.X.take(self.order, axis=1)
+        prod = np.empty((_PAIRS[0].size, tau.size))  # the 15 distinct products X_k X_l (k <= l) ...
+        i = 0
+        for k in range(5):
+            np.multiply(Xs[k], Xs[k:], out=prod[i:i + 5 - k])
+            i += 5 - k
+        upper = np.zeros((m, _PAIRS[0].size))  # ... summed per segment
+        upper[self.full] = np.add.reduceat(prod, self.starts, axis=1).T
         self.gram = upper[:, _FULL]
         kseg = seg[S.z_order]
         korder = np.argsort(kseg.astype(small), kind="stable")  # (segment, z): z is already increasing
