@@ -14,10 +14,16 @@ The package, by concept:
 * :mod:`~seadesign.design.exact` — the exact solver of a linear spring;
 * :mod:`~seadesign.design.linear` — the same design in one pass, for the common
   case (one task, peak limits, eq. 9), without building the general problem;
+* :mod:`~seadesign.design.segmentation` — what a nonlinear spring needs of one
+  trajectory and one set of breakpoints (segments, per-segment Gram matrices,
+  kinks, elongation rows), computed once per trajectory;
 * :mod:`~seadesign.design.separable` — the exact decomposition solver of a
   nonlinear spring (the problem splits by segment);
+* :mod:`~seadesign.design.piecewise` — a nonlinear design in one pass, for the
+  common case (one task, peak limits, eq. 9), without building the general problem;
 * :mod:`~seadesign.design.convex` — the CVXPY program;
-* :mod:`~seadesign.design.batch` — many linear designs at once (gear ratios);
+* :mod:`~seadesign.design.qp` — the same program as one sparse QP for Clarabel;
+* :mod:`~seadesign.design.batch` — many designs at once (gear ratios), linear and nonlinear;
 * :mod:`~seadesign.design.report` — :class:`SpringDesign` and the feasibility check;
 * :mod:`~seadesign.design.core` — :func:`design_spring`, the orchestrator.
 """

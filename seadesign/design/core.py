@@ -234,6 +234,10 @@ def design_spring(
         power bound, the voltage bound with inductance and velocity norms other
         than the peak and the RMS; ``"cvxpy"``: the CVXPY program
         (:mod:`~seadesign.design.convex`); ``"auto"``: exact where it applies.
+        One task without a tolerance, an eq. 9 objective and peak velocity, torque,
+        voltage and elongation limits take a one-pass path to the same exact answer
+        (:mod:`~seadesign.design.linear`, :mod:`~seadesign.design.piecewise`), from
+        sums cached on the trajectory (:mod:`~seadesign.design.segmentation`).
     solver : str, optional
         CVXPY solver name for ``method="cvxpy"``. By default a nonlinear spring whose program is a
         QP (eq. 9, ``aggregate="sum"``, peak and elongation limits) is handed to Clarabel directly

@@ -13,9 +13,15 @@ Energy objectives (eq. 9, with or without Coulomb friction, weighted sums of the
 several tasks and tolerance scales combined by ``aggregate="sum"``, with any of: peak motor
 velocity, motor torque, peak current and supply voltage bounds (per-sample limits), the
 peak-elongation bound, and RMS motor-velocity and RMS current bounds (the drive limits of
-:mod:`~seadesign.design.drive_limits`, friction neglected as there). These stay on the CVXPY path (:mod:`~seadesign.design.convex`):
-the peak-power bound, velocity bounds with other p-norms, ``aggregate="max"`` (the worst case)
-and velocity-norm objectives.
+:mod:`~seadesign.design.drive_limits`, friction neglected as there). These stay on the CVXPY
+path (:mod:`~seadesign.design.convex`): the peak-power bound, velocity bounds with other p-norms,
+``aggregate="max"`` (the worst case) and velocity-norm objectives.
+
+One task at scale 1 with a constant Coulomb level takes its per-segment terms (eq. 9 from the
+per-segment Gram matrices of the load channels, the kinks in segment order, the elongation
+couplings) from :mod:`~seadesign.design.segmentation`, computed once per trajectory and
+breakpoints (:func:`segment_energy`, :func:`elongation_couplings`); with only peak limits it
+skips the general problem altogether (:mod:`~seadesign.design.piecewise`).
 
 Proof sketch
 ------------
@@ -104,7 +110,7 @@ from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLim
 from .drive_limits import CurrentLimit, RmsCurrentLimit, current_parts
 from .errors import InfeasibleDesignError, SolverError
 
-__all__ = ["applies", "solve", "solve_arrays", "Elongation", "RmsBound"]
+__all__ = ["applies", "solve", "solve_arrays", "segment_energy", "elongation_couplings", "Elongation", "RmsBound"]
 
 _EPS = np.finfo(float).eps
 _LOWER, _UPPER = "min_compliance_rad_per_nm", "max_compliance_rad_per_nm"
