@@ -47,6 +47,13 @@ def median_time(fn, reps: int) -> float:
     return statistics.median(times)
 
 
+def _once(fn) -> float:
+    """Wall time of one call of ``fn`` [s]."""
+    t0 = time.perf_counter()
+    fn()
+    return time.perf_counter() - t0
+
+
 def periodic_task(n: int, seed: int = 0, harmonics: int = 6, position_amplitude_rad: float = 0.03,
                   torque_amplitude_nm: float = 5.0, spring_like_nm_per_rad: float = 100.0) -> LoadTrajectory:
     """A band-limited periodic knee-like task, ``n`` samples over 1 s (the benchmarks' workload).
@@ -135,6 +142,19 @@ def run(quick: bool = False) -> pd.DataFrame:
         slow = "solver" in kw  # the plain CVXPY program: fewer repeats
         t = median_time(lambda: design_spring(tr, act, **kw, **nl), (2 if quick else 5) if slow else (10 if quick else 30))
         add(f"nonlinear spring, m = 50, n = 3 000: {label}", t, target)
+    # the hardest case of the exact solver: both elongation sides binding, coupled through the segment that
+    # straddles zero (the bound at 60 % of the smaller side of the unconstrained optimum's elongation)
+    free = design_spring(tr, act, segments=50, max_velocity_rad_per_s=act.max_velocity_rad_per_s)
+    ends = free.spring.elongation_rad(np.array([tr.torque_nm.min(), tr.torque_nm.max()]))
+    both = dict(segments=50, max_velocity_rad_per_s=act.max_velocity_rad_per_s,
+                max_elongation_rad=0.6 * float(np.min(np.abs(ends))))
+    name = "nonlinear spring, m = 50, n = 3 000, both elongation sides binding: exact"
+    add(name, median_time(lambda: design_spring(tr, act, **both), 10 if quick else 30), 1e-3)
+    fresh = [periodic_task(3000) for _ in range(3 if quick else 9)]  # the same data, new trajectory objects
+    add(f"{name}, first design on a new trajectory",
+        statistics.median(_once(lambda f=f: design_spring(f, act, **both)) for f in fresh), math.nan)
+    add(f"{name} + full report",
+        median_time(lambda: design_spring(tr, act, **both).summary(), 5 if quick else 15), math.nan)
     out = pd.DataFrame(rows)
     ref = values["plain CVXPY program"]
     out.attrs["qp_vs_cvxpy_rel"] = abs(values["CVXPY path (sparse QP, Clarabel)"] - ref) / abs(ref)

@@ -618,6 +618,11 @@ class _Curve:
         self.PL[0] = 0.0
         self.PL[1::2] = self.PL[2::2] = lam
         self._nPY = -self.PY
+        # piece k joins vertices k and k+1: its dλ/d(-C) (0 where C is flat) and its end, for the inverses below
+        drop = self.PY[:-1] - self.PY[1:]
+        self._inv = np.zeros(self.PY.size)
+        np.divide(self.PL[1:] - self.PL[:-1], drop, out=self._inv[:-1], where=drop > 0)
+        self._next = np.append(self.PL[1:], self.PL[-1])
 
     def state(self, lam, left=False):
         """Minimisers at multiplier ``lam`` (or their limit from below) and their rates dα/dλ."""
@@ -630,24 +635,21 @@ class _Curve:
     def lam_min(self, b):
         r"""Smallest multiplier with :math:`C(\lambda) \le b` (0 when ``b >= C(0)``), for an array of budgets."""
         b = np.asarray(b, dtype=float)
-        i = np.minimum(self._nPY.searchsorted(-b, "left"), self.PY.size - 1)
-        i0 = np.maximum(i - 1, 0)
-        y0 = self.PY[i0]
-        d = y0 - self.PY[i]
-        t = np.minimum(np.maximum(np.where(d > 0, (y0 - b) / d, 1.0), 0.0), 1.0)
-        return np.where(i == 0, 0.0, self.PL[i0] + t * (self.PL[i] - self.PL[i0]))
+        last = self.PY.size - 1
+        if not last:
+            return np.zeros_like(b)
+        i = self._nPY.searchsorted(-b, "left")  # the first vertex with C <= b
+        k = np.minimum(np.maximum(i - 1, 0), last - 1)  # on the piece that ends there
+        lam = np.minimum(self.PL[k] + (self.PY[k] - b) * self._inv[k], self._next[k])
+        return np.where(i == 0, 0.0, np.where(i > last, self.PL[last], lam))
 
     def lam_max(self, b):
         r"""Largest multiplier with :math:`C(\lambda) \ge b` (0 when ``b > C(0)``, inf when ``b <= Σ g lo``)."""
         b = np.asarray(b, dtype=float)
-        i = self._nPY.searchsorted(-b, "right") - 1
         last = self.PY.size - 1
-        i0 = np.minimum(np.maximum(i, 0), last)
-        i1 = np.minimum(i0 + 1, last)
-        y0 = self.PY[i0]
-        d = y0 - self.PY[i1]
-        t = np.minimum(np.maximum(np.where(d > 0, (y0 - b) / d, 0.0), 0.0), 1.0)
-        lam = self.PL[i0] + t * (self.PL[i1] - self.PL[i0])
+        i = self._nPY.searchsorted(-b, "right") - 1  # the last vertex with C >= b
+        k = np.minimum(np.maximum(i, 0), last)  # on the piece that starts there
+        lam = np.minimum(self.PL[k] + (self.PY[k] - b) * self._inv[k], self._next[k])
         return np.where(i < 0, 0.0, np.where(i >= last, np.inf, lam))
 
     def meet(self, b):
@@ -770,44 +772,51 @@ def _shared_compliance(K, A2, A1, lo, hi, s0, gp0, gm0, sides, el, lo_names):
     z0, w0 = K.z[a:a + s], K.w[a:a + s]
     cw = np.concatenate([[0.0], np.add.accumulate(w0)])
 
+    two_a2, a1_w, two_cw = 2 * A2[s0], A1[s0] - cw[-1], 2 * cw
+
     def grad(x, right):
-        df = 2 * A2[s0] * x + A1[s0] + 2 * cw[z0.searchsorted(x, "right" if right else "left")] - cw[-1]
+        df = two_a2 * x + a1_w + two_cw[z0.searchsorted(x, "right" if right else "left")]
         if right:
             return df + gp0 * cp.lam_max(bp - gp0 * x) + gm0 * cm.lam_max(bm - gm0 * x)
         return df + gp0 * cp.lam_min(bp - gp0 * x) + gm0 * cm.lam_min(bm - gm0 * x)
 
     # the subgradient is monotone and linear between breakpoints: segment 0's kinks, and where a budget meets a
     # vertex of a side's polyline (both ascending in α0: PY does not increase); it may jump at one (a side's
-    # multiplier jumps where its curve is flat). The root lies between the largest breakpoint where it is
-    # negative and the next one: found in two rounds over the three sorted sets (every k-th breakpoint, then
-    # those between the two found), not a sort of them all. A breakpoint's position carries rounding, so the
-    # one-sided values there are not read at it: the piece's end values are extrapolated from two points inside
+    # multiplier jumps where its curve is flat). First every k-th breakpoint brackets the root (no sort of them
+    # all); then, between the two found, the pieces of consecutive breakpoints. A breakpoint's position carries
+    # rounding, so its one-sided values are not read at it: each piece's end values are extrapolated from two
+    # points inside it
     sets = [z0, (bp - cp.PY) / gp0, (bm - cm.PY) / gm0]
-    xa, xb = lo0, xmax
     stride = max(int(math.sqrt(sum(v.size for v in sets))), 1)
-    for k in (stride, 1):
-        inner = [v[v.searchsorted(xa, "right"):v.searchsorted(xb, "left")] for v in sets]
-        pts = np.concatenate([[lo0]] + [v[k - 1::k] for v in inner]) if k > 1 else np.concatenate(inner)
-        if not pts.size:
-            continue
-        neg = grad(pts, True) < 0
-        if k > 1 and not neg[0]:
-            return lo0  # non-negative just right of the lower bound: the optimum is at it
-        if neg.any():
-            xa = float(pts[neg].max())
-        if not neg.all():
-            xb = float(pts[~neg].min())
-    q = np.array([xa + 0.25 * (xb - xa), xa + 0.75 * (xb - xa)])
-    g1, g3 = grad(q, True)
-    slope = (g3 - g1) / (q[1] - q[0])  # a side's multiplier is unbounded where its budget runs out: inf, nan
-    ga, gb = g1 - slope * (q[0] - xa), g3 + slope * (xb - q[1])  # just right of xa, just left of xb
-    ga = ga if np.isfinite(ga) else g1
-    gb = gb if np.isfinite(gb) else g3
-    if ga >= 0 or not np.isfinite(gb):
-        return xa  # the subgradient jumps over zero at xa (or is zero there)
-    if gb < 0:
-        return xb  # it jumps over zero at xb, or is still negative at the largest compliance allowed
-    return float(min(max(xa + (-ga) / (gb - ga) * (xb - xa), xa), xb))
+    inner = [v[v.searchsorted(lo0, "right"):v.searchsorted(xmax, "left")] for v in sets]
+    pts = np.concatenate([[lo0]] + [v[stride - 1::stride] for v in inner])
+    neg = grad(pts, True) < 0
+    if not neg[0]:
+        return lo0  # non-negative just right of the lower bound: the optimum is at it
+    xa = float(pts[neg].max())
+    xb = float(pts[~neg].min()) if not neg.all() else xmax
+    inner = [v[v.searchsorted(xa, "right"):v.searchsorted(xb, "left")] for v in inner]
+    x = np.concatenate([[xa]] + inner + [[xb]])
+    x.sort()
+    x = x[np.concatenate([[True], x[1:] - x[:-1] > 1e-13 * np.maximum(np.abs(x[1:]), 1e-300)])]  # near-copies
+    if x[-1] < xb:
+        x[-1] = xb
+    if x.size == 1:
+        return float(x[0])
+    xa, xb = x[:-1], x[1:]
+    q1, q3 = xa + 0.25 * (xb - xa), xa + 0.75 * (xb - xa)
+    g13 = grad(np.concatenate([q1, q3]), True)  # one vectorised evaluation for both interior points
+    g1, g3 = g13[:q1.size], g13[q1.size:]
+    slope = (g3 - g1) / (q3 - q1)  # a side's multiplier is unbounded where its budget runs out: inf, nan
+    ga, gb = g1 - slope * (q1 - xa), g3 + slope * (xb - q3)  # just right of xa, just left of xb
+    ga, gb = np.where(np.isfinite(ga), ga, g1), np.where(np.isfinite(gb), gb, g3)
+    reach = gb >= 0
+    if not reach.any():
+        return float(x[-1])  # it jumps over zero at the bracket's end, or is still negative at the largest allowed
+    j = int(reach.argmax())
+    if ga[j] >= 0 or not np.isfinite(gb[j]):
+        return float(xa[j])  # the subgradient jumps over zero at this breakpoint (or is zero there)
+    return float(min(max(xa[j] + (-ga[j]) / (gb[j] - ga[j]) * (xb[j] - xa[j]), xa[j]), xb[j]))
 
 
 def _rms_search(solve_mu, rms, k, mu, scale):
