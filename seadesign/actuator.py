@@ -174,19 +174,19 @@ def _one(m: Motor, r: float, tasks, base: dict, limits, inductance, extra, segme
     except InfeasibleDesignError as exc:
         row.update(feasible=False, binding=", ".join(exc.conflicts), compliance_mrad_per_nm=np.nan,
                    energy_convex_j=np.nan, energy_exact_j=np.nan, energy_no_regen_j=np.nan, rms_current_a=np.nan,
-                   peak_velocity_rad_per_s=np.nan, _design=None)
+                   peak_velocity_rad_per_s=np.nan, method="", _design=None)
         return row
     except SolverError as exc:
         row.update(feasible=False, binding=f"solver: {exc.status}", compliance_mrad_per_nm=np.nan,
                    energy_convex_j=np.nan, energy_exact_j=np.nan, energy_no_regen_j=np.nan, rms_current_a=np.nan,
-                   peak_velocity_rad_per_s=np.nan, _design=None)
+                   peak_velocity_rad_per_s=np.nan, method="", _design=None)
         return row
     comp = d.spring.compliance_rad_per_nm if segments == 1 else float(np.max(d.spring.compliances_rad_per_nm))
     row.update(feasible=True, binding=", ".join(d.active_constraints) or "none",
                compliance_mrad_per_nm=1e3 * comp, energy_convex_j=d.energy_convex_j / wsum,
                energy_exact_j=d.energy_exact_j / wsum, energy_no_regen_j=d.energy_no_regen_j / wsum,
                rms_current_a=_rms_current_mix(tasks, act, d.spring),
-               peak_velocity_rad_per_s=d.peak_velocity_rad_per_s, _design=d)
+               peak_velocity_rad_per_s=d.peak_velocity_rad_per_s, method=d.method, _design=d)
     return row
 
 
@@ -223,7 +223,8 @@ class Selection:
         ``compliance_mrad_per_nm`` (largest segment's for a nonlinear spring),
         ``energy_convex_j`` (eq. 9), ``energy_exact_j`` (eq. 8), ``energy_no_regen_j`` — all per
         cycle, weighted mean over the tasks [J] — ``rms_current_a`` (activity mix, with friction)
-        and ``peak_velocity_rad_per_s``.
+        and ``peak_velocity_rad_per_s``, and ``method`` (the solver of a feasible design: ``"exact"``
+        or ``"cvxpy"``; empty for an infeasible one).
     best : pandas.DataFrame
         The best feasible candidate of each motor (lowest eq. 9), with the motor's size measure,
         its hour-long winding temperature (eq. 6, NaN without thermal data), the motor's maximum

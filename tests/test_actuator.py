@@ -275,6 +275,21 @@ def test_co_selection_matches_brute_force():
     assert sel.winner == sel.best.sort_values("energy_convex_j").iloc[0]["motor"]
 
 
+def test_co_selection_nonlinear_springs_take_the_exact_solver():
+    """Every feasible nonlinear candidate of a multi-task sweep with the thermal limit is designed by the exact
+    decomposition, and it is no worse than the linear spring at the same motor and ratio."""
+    tasks, weights = [WALK, STAIRS], [0.8, 0.2]
+    kw = dict(weights=weights, coulomb_friction_nm=0.036, progress=False)
+    lin = design_actuator(tasks, MOTORS, RATIOS, **kw)
+    nl = design_actuator(tasks, MOTORS, RATIOS, segments=6, **kw)
+    ok = nl.candidates["feasible"]
+    assert ok.any() and (nl.candidates.loc[ok, "method"] == "exact").all()
+    assert (nl.candidates.loc[~ok, "method"] == "").all()
+    both = ok & lin.candidates["feasible"]
+    assert (nl.candidates.loc[both, "energy_convex_j"]
+            <= lin.candidates.loc[both, "energy_convex_j"] * (1 + 1e-9) + 1e-12).all()
+
+
 def test_co_selection_parallel_equals_serial(monkeypatch):
     serial = design_actuator([WALK], MOTORS, RATIOS[:4], coulomb_friction_nm=0.036, progress=False)
     monkeypatch.setattr(sel_mod, "PARALLEL_THRESHOLD", 1)
