@@ -9,6 +9,18 @@ import seadesign as sd
 ROOT = Path(__file__).resolve().parents[1]
 
 
+def limits_around(free, fv=None, fu=None, ft=None, fe=None) -> dict:
+    """Peak limits at factors of an unconstrained design's own peaks (None: no limit), so that they are often
+    active and sometimes infeasible: velocity ``fv``, voltage ``fu``, torque ``ft``, elongation ``fe``."""
+    lim = {}
+    for key, f, peak in (("max_velocity_rad_per_s", fv, free.peak_velocity_rad_per_s),
+                         ("max_voltage_v", fu, free.peak_voltage_v), ("max_torque_nm", ft, free.peak_torque_nm),
+                         ("max_elongation_rad", fe, free.peak_elongation_rad)):
+        if f is not None:
+            lim[key] = f * max(peak, 1e-3)
+    return lim
+
+
 @pytest.fixture
 def actuator():
     return sd.ActuatorParams.table_i()

@@ -12,7 +12,7 @@ from seadesign.design import exact, linear
 from seadesign.design.objectives import parse_objective
 from seadesign.design.problem import DesignProblem, as_tasks
 
-from conftest import random_periodic
+from conftest import limits_around, random_periodic
 
 
 def general_path(tr, act, objective, cons, lower, upper):
@@ -37,17 +37,8 @@ def test_one_pass_equals_general_path(seed, mu, objective, fv, fu, ft, fe, lower
     rng = np.random.default_rng(seed)
     act = sd.ActuatorParams.table_i().replace(coulomb_nm=mu)
     tr = random_periodic(rng, n=int(rng.choice([128, 200, 256, 300])), harmonics=4, q_scale=0.05, tau_scale=5.0)
-    free = design_spring(tr, act, objective)  # limits around the unconstrained optimum: often active
-    lim = {}
-    if fv is not None:
-        lim["max_velocity_rad_per_s"] = fv * max(free.peak_velocity_rad_per_s, 1e-3)
-    if fu is not None:
-        lim["max_voltage_v"] = fu * max(free.peak_voltage_v, 1e-3)
-    if ft is not None:
-        lim["max_torque_nm"] = ft * max(free.peak_torque_nm, 1e-3)
-    if fe is not None:
-        lim["max_elongation_rad"] = fe * max(free.peak_elongation_rad, 1e-3)
-    cons = build_constraints(act, **lim)
+    free = design_spring(tr, act, objective)
+    cons = build_constraints(act, **limits_around(free, fv, fu, ft, fe))  # often active, sometimes infeasible
     obj = parse_objective(objective)
     try:
         ref = general_path(tr, act, objective, cons, lower, upper)

@@ -11,7 +11,7 @@ from seadesign.design.objectives import parse_objective
 from seadesign.design.problem import DesignProblem, as_tasks, resolve_breakpoints
 from seadesign.design.report import constraint_table
 
-from conftest import random_periodic
+from conftest import limits_around, random_periodic
 
 
 def general_path(tr, act, objective, cons, lower, upper, b):
@@ -40,16 +40,7 @@ def test_one_pass_equals_general_path(seed, mu, m, zero, objective, fv, fu, ft, 
     else:  # a segment straddles zero
         b = np.linspace(float(tau.min()) - 0.3, float(tau.max()) + 0.1, m + 1)
     free = design_spring(tr, act, objective, segments=m, breakpoints_nm=b)
-    lim = {}  # limits around the unconstrained optimum: often active, sometimes infeasible
-    if fv is not None:
-        lim["max_velocity_rad_per_s"] = fv * max(free.peak_velocity_rad_per_s, 1e-3)
-    if fu is not None:
-        lim["max_voltage_v"] = fu * max(free.peak_voltage_v, 1e-3)
-    if ft is not None:
-        lim["max_torque_nm"] = ft * max(free.peak_torque_nm, 1e-3)
-    if fe is not None:
-        lim["max_elongation_rad"] = fe * max(free.peak_elongation_rad, 1e-3)
-    cons = build_constraints(act, **lim)
+    cons = build_constraints(act, **limits_around(free, fv, fu, ft, fe))  # often active, sometimes infeasible
     obj = parse_objective(objective)
     try:
         ref = general_path(tr, act, objective, cons, lower, upper, b)

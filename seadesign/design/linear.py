@@ -33,12 +33,13 @@ import math
 
 import numpy as np
 
+from .._cache import cached_on
 from ..energy import _coulomb_weights, eq9_quadratic_sums
 from ..model import affine_rows
 from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLimit, sample_intervals
 from .exact import _argmin_sorted, intersect
 
-__all__ = ["solve", "trajectory_sums"]
+__all__ = ["solve", "trajectory_sums", "peak_kinds", "is_flat"]
 
 _PEAK = {VelocityLimit: "velocity", TorqueLimit: "torque", VoltageLimit: "voltage"}
 _QD, _TAU, _TD = 0, 2, 3  # rows of the load channels: velocity, torque, torque rate
@@ -113,11 +114,7 @@ def _outer(u, v):
 
 def _actuator_terms(actuator) -> _ActuatorTerms:
     """The per-actuator terms, cached on the (frozen) record."""
-    terms = actuator.__dict__.get("_linear_terms")
-    if terms is None:
-        terms = _ActuatorTerms(actuator)
-        object.__setattr__(actuator, "_linear_terms", terms)
-    return terms
+    return cached_on(actuator, "_linear_terms", lambda: _ActuatorTerms(actuator))
 
 
 
@@ -130,11 +127,7 @@ def trajectory_sums(traj) -> _Sums:
     traj : LoadTrajectory
         A validated trajectory.
     """
-    sums = traj.__dict__.get("_linear_sums")
-    if sums is None:
-        sums = _Sums(traj)
-        object.__setattr__(traj, "_linear_sums", sums)
-    return sums
+    return cached_on(traj, "_linear_sums", lambda: _Sums(traj))
 
 
 def _feasible(constraints, kinds, O, P, tau_peak, lower, upper):
@@ -162,6 +155,26 @@ def _values(x, constraints, kinds, peaks, tau_peak):
     for con, kind in zip(constraints, kinds):
         table[con.name] = (abs(x) * tau_peak if kind is None else next(it), con.bound)
     return table
+
+
+def peak_kinds(constraints):
+    """The kind of each limit (``"velocity"``, ``"torque"``, ``"voltage"``; None for the elongation limit), or
+    None when a limit is none of these (or a velocity bound is not on the peak) and the one-pass paths decline.
+
+    Parameters
+    ----------
+    constraints : list of Constraint
+        The limits of the design.
+    """
+    kinds = []
+    for con in constraints:
+        kind = _PEAK.get(type(con))
+        if kind is None and type(con) is not ElongationLimit:
+            return None
+        if kind == "velocity" and con.p != math.inf:
+            return None
+        kinds.append(kind)
+    return kinds
 
 
 def solve(traj, actuator, objective, constraints, lower, upper):
@@ -193,16 +206,10 @@ def solve(traj, actuator, objective, constraints, lower, upper):
     if weights is None:
         return None
     heat_w, coulomb_w = weights
-    peak, kinds = [], []
-    for con in constraints:
-        kind = _PEAK.get(type(con))
-        if kind is None and type(con) is not ElongationLimit:
-            return None
-        if kind == "velocity" and con.p != math.inf:
-            return None
-        kinds.append(kind)
-        if kind is not None:
-            peak.append((con, kind))
+    kinds = peak_kinds(constraints)
+    if kinds is None:
+        return None
+    peak = [(con, kind) for con, kind in zip(constraints, kinds) if kind is not None]
 
     S = trajectory_sums(traj)
     A = _actuator_terms(actuator)
@@ -241,5 +248,13 @@ def solve(traj, actuator, objective, constraints, lower, upper):
 
 
 def is_flat(S, A) -> bool:
-    """No torque rate and no γ1 (eq. 1's slope): no compliance changes anything (``S``, ``A``: the cached terms)."""
+    """No torque rate and no γ1 (eq. 1's slope): no compliance changes anything.
+
+    Parameters
+    ----------
+    S : _Sums
+        The trajectory's cached sums (:func:`trajectory_sums`).
+    A : _ActuatorTerms
+        The actuator's cached rows.
+    """
     return not S.moving and not np.any(A.slopes[1] @ S.X)

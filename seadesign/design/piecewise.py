@@ -30,8 +30,8 @@ import math
 
 import numpy as np
 
-from .constraints import ElongationLimit, sample_intervals
-from .linear import _PEAK, _actuator_terms, is_flat, trajectory_sums
+from .constraints import sample_intervals
+from .linear import _actuator_terms, is_flat, peak_kinds, trajectory_sums
 from .segmentation import segmentation
 from .separable import (_LOWER, _UPPER, _check_reachable, _tighten, elongation_couplings, segment_energy,
                         solve_arrays)
@@ -74,17 +74,11 @@ def solve(traj, actuator, objective, constraints, lower, upper, breakpoints):
     weights = objective.energy_weights
     if weights is None:
         return None
-    peak, elongation = [], None
-    for con in constraints:
-        kind = _PEAK.get(type(con))
-        if kind is None:
-            if type(con) is not ElongationLimit or elongation is not None:
-                return None
-            elongation = con
-            continue
-        if kind == "velocity" and con.p != math.inf:
-            return None
-        peak.append((con, kind))
+    kinds = peak_kinds(constraints)
+    if kinds is None or kinds.count(None) > 1:
+        return None
+    peak = [(con, kind) for con, kind in zip(constraints, kinds) if kind is not None]
+    elongation = next((con for con, kind in zip(constraints, kinds) if kind is None), None)
 
     G = segmentation(traj, breakpoints)
     a2, a1, a0, K = segment_energy(G, traj, actuator, *weights)

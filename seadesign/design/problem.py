@@ -17,6 +17,7 @@ from functools import cached_property
 
 import numpy as np
 
+from .._cache import cached_on
 from .._checks import as_int, as_nonnegative, as_positive
 from ..energy import EnergyCoefficients, coefficients_from_affine
 from ..model import Affine, MotorAffine, motor_affine
@@ -166,11 +167,7 @@ def resolve_breakpoints(tasks, segments: int, breakpoints_nm=None):
         if len(tasks) != 1:
             return default_breakpoints(tasks, segments)
         # one task: its default breakpoints, computed once per trajectory and segment count (read-only)
-        traj = tasks[0].trajectory
-        store = traj.__dict__.get("_default_breakpoints")
-        if store is None:
-            store = {}
-            object.__setattr__(traj, "_default_breakpoints", store)
+        store = cached_on(tasks[0].trajectory, "_default_breakpoints", dict)
         b = store.get(segments)
         if b is None:
             b = store[segments] = default_breakpoints(tasks, segments)

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._cache import cached_on
 from ..springs import _elongation_matrix, _segment_index
 
 __all__ = ["Segmentation", "segmentation"]
@@ -124,10 +125,7 @@ def segmentation(traj, breakpoints: np.ndarray) -> Segmentation:
         Checked, increasing breakpoints [N·m].
     """
     key = breakpoints.tobytes()
-    store = traj.__dict__.get("_segmentations")
-    if store is None:
-        store = {}
-        object.__setattr__(traj, "_segmentations", store)
+    store = cached_on(traj, "_segmentations", dict)
     seg = store.get(key)
     if seg is None:
         if len(store) >= _KEEP:
