@@ -276,7 +276,8 @@ def segment_energy(grouping, traj, actuator, heat_w: float, coulomb_w: float):
     actuator : ActuatorParams
         Motor and transmission, with a constant Coulomb level.
     heat_w, coulomb_w : float
-        Weights of eq. 9 and of its Coulomb part (:attr:`WeightedObjective.energy_weights`, times the task's).
+        Weights of eq. 9 and of its Coulomb part
+        (:attr:`seadesign.design.objectives.WeightedObjective.energy_weights`, times the task's).
 
     Returns
     -------
@@ -890,7 +891,8 @@ def solve_arrays(a2, a1, z, w, seg, lo, hi, elongation: Elongation | None = None
     z_sorted : bool, default False
         The kinks ``z`` are already in increasing order (only the stable sort by segment remains).
     kinks : _Kinks, optional
-        ``z, w, seg`` already grouped (:meth:`_Kinks.grouped`); then they are not sorted again.
+        ``z, w, seg`` already grouped in (segment, z) order, with their sums (the private ``_Kinks``
+        of :func:`segment_energy`); then they are not sorted again.
 
     Returns
     -------
