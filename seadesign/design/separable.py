@@ -559,50 +559,45 @@ class _Curve:
         # the slope of each segment just right of λ = 0 (leaving a kink at 0 has happened)
         k0 = top - np.add.reduceat(mu_p <= 0, off) if ns else top
         slope0 = np.where(mu_m[k0] > 0, 0.0, rate)
-        # events λ > 0 in ascending order within each block (reverse of the block's order)
-        sq = gs * rate  # dC/dλ of a segment on a piece (<= 0)
-        enter = (mu_p > 0) & (mu_p < np.inf)
-        leave = (mu_m > 0) & (mu_m < np.inf) & curved[j]
-        jump = np.zeros(N)
-        if not curved.all():  # a2 = 0: straight from the next kink to this one
+        # the events λ > 0 of each side: where a minimiser arrives at a kink and where it leaves it
+        sq = (gs * rate)[j]  # dC/dλ of each kink's segment on a piece (<= 0)
+        enter = (mu_p > 0) & (mu_p < np.inf)  # the minimiser arrives at the kink: its slope goes to 0
+        leave = (mu_m > 0) & (mu_m < np.inf) & curved[j]  # ... and leaves it: back to the segment's rate
+        jump = None
+        if not curved.all():  # a2 = 0: the minimiser jumps from the next kink down to this one as it arrives
+            jump = np.zeros(N)
             flat = ~curved[j][:-1]
             jump[:-1][flat] = (gj[:-1] * (x[:-1] - x[1:]))[flat]
-        lam, keep, dB, J = np.empty(2 * N), np.empty(2 * N, bool), np.empty(2 * N), np.zeros(2 * N)
-        lam[1::2], lam[0::2] = mu_m[::-1], mu_p[::-1]  # per block: arrive at a kink, then leave it
-        keep[1::2], keep[0::2] = leave[::-1], enter[::-1]
-        dB[1::2] = sq[j][::-1]
-        dB[0::2] = -dB[1::2]
-        J[0::2] = jump[::-1]
-        # the sides' events are contiguous (in reverse side order): split them by the kept counts
-        kept = np.concatenate([[0], np.add.accumulate(keep, dtype=np.intp)])
-        out, curves, s0 = [], [], 0
+        out, s0 = [], 0
         for (g, _), size in zip(sides, sizes):
             cv = object.__new__(cls)
             n0 = int(off[s0]) if size else 0
             n1 = int(top[s0 + size - 1]) if size else 0
-            sl = slice(s0, s0 + size)
+            sl, kn = slice(s0, s0 + size), slice(n0, n1)
             cv.segs, cv.g, cv.a2, cv.a1, cv.rate = segs[sl], gs[sl], a2[sl], a1[sl], rate[sl]
             cv.off, cv.top = off[sl] - n0, top[sl] - n0
-            cv.x, cv.Sl, cv.mu_p, cv.mu_m = x[n0:n1], Sl[n0:n1], mu_p[n0:n1], mu_m[n0:n1]
+            cv.x, cv.Sl, cv.mu_p, cv.mu_m = x[kn], Sl[kn], mu_p[kn], mu_m[kn]
             cv.Cmin = float(cv.g @ lo[cv.segs])
             cv.alpha0 = hi[cv.segs]
             cv.C0 = float(cv.g @ cv.alpha0)
-            e0, e1 = int(kept[2 * (N - n1)]), int(kept[2 * (N - n0)])  # this side's kept events
-            curves.append((cv, e0, e1, float(cv.g @ slope0[sl])))
-            s0 += size
-        lam, dB, J = lam[keep], dB[keep], J[keep]
-        for cv, e0, e1, B0 in curves:
-            cv._polyline(lam[e0:e1], dB[e0:e1], J[e0:e1], B0)
+            e, lv = enter[kn], leave[kn]
+            lam = np.concatenate((mu_p[kn][e], mu_m[kn][lv]))
+            dB = np.concatenate((-sq[kn][e], sq[kn][lv]))
+            J = None if jump is None else np.concatenate((jump[kn][e], np.zeros(int(lv.sum()))))
+            cv._polyline(lam, dB, J, float(cv.g @ slope0[sl]))
             out.append(cv)
+            s0 += size
         return out
 
     def _polyline(self, lam, dB, J, B0):
-        r""":math:`C(\lambda)` through its events (multiplier, slope change, jump), from :math:`C(0)`."""
-        order = lam.argsort(kind="stable")  # merges the blocks' sorted runs
-        lam, dB, J = lam[order], dB[order], J[order]
+        r""":math:`C(\lambda)` through its events (multiplier, slope change, jump or None), from :math:`C(0)`.
+
+        Vertices ``(PL, PY)`` in increasing :math:`\lambda`; a jump is a vertical drop, two vertices at one
+        :math:`\lambda` (without jumps, one vertex per event)."""
+        order = lam.argsort()
+        lam, dB = lam[order], dB[order]
         ne = lam.size
-        PY = np.empty(2 * ne + 1)
-        PY[0] = self.C0
+        after = np.empty(ne)
         if ne:
             B_before = np.empty(ne)
             B_before[0] = B0
@@ -611,19 +606,29 @@ class _Curve:
             step = np.empty(ne)
             step[0] = lam[0]
             np.subtract(lam[1:], lam[:-1], out=step[1:])
-            after = np.add.accumulate(B_before * step + J)
+            inc = B_before * step
+            if J is not None:
+                J = J[order]
+                inc += J
+            np.add.accumulate(inc, out=after)
             after += self.C0
+        if J is None:
+            PY, PL = np.empty(ne + 1), np.empty(ne + 1)
+            PY[1:], PL[1:] = after, lam
+        else:
+            PY, PL = np.empty(2 * ne + 1), np.empty(2 * ne + 1)
             PY[1::2], PY[2::2] = after - J, after
+            PL[1::2] = PL[2::2] = lam
+        PY[0], PL[0] = self.C0, 0.0
         self.PY = np.maximum(np.minimum.accumulate(PY), self.Cmin)  # non-increasing, down to Σ g lo
-        self.PL = np.empty(2 * ne + 1)
-        self.PL[0] = 0.0
-        self.PL[1::2] = self.PL[2::2] = lam
+        self.PL = PL
         self._nPY = -self.PY
         # piece k joins vertices k and k+1: its dλ/d(-C) (0 where C is flat) and its end, for the inverses below
         drop = self.PY[:-1] - self.PY[1:]
-        self._inv = np.zeros(self.PY.size)
-        np.divide(self.PL[1:] - self.PL[:-1], drop, out=self._inv[:-1], where=drop > 0)
-        self._next = np.append(self.PL[1:], self.PL[-1])
+        self._inv = np.zeros(PY.size)
+        np.divide(PL[1:] - PL[:-1], drop, out=self._inv[:-1], where=drop > 0)
+        self._next = np.empty(PY.size)
+        self._next[:-1], self._next[-1] = PL[1:], PL[-1]
 
     def state(self, lam, left=False):
         """Minimisers at multiplier ``lam`` (or their limit from below) and their rates dα/dλ."""
