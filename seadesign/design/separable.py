@@ -76,8 +76,11 @@ quadratic (RMS) couplings, so KKT points are global minima.
   :math:`F(\alpha_0) = f_0(\alpha_0) + V^+ + V^-` is convex, with subgradient
   :math:`f_0'(\alpha_0) + g^+_0\lambda^+(\alpha_0) + g^-_0\lambda^-(\alpha_0)`, monotone and
   piecewise linear with its breakpoints at segment 0's kinks and where a budget meets a vertex
-  of a side's polyline. All of them are evaluated at once; the root lies on one linear piece
-  (closed form) or at a breakpoint. Couplings with disjoint supports are independent.
+  of a side's polyline (both sets ascending in :math:`\alpha_0`). Every k-th breakpoint
+  (:math:`k \approx \sqrt{\text{their number}}`) brackets the root between two of them; the
+  breakpoints inside the bracket then give its pieces, on which the subgradient is linear, and
+  the root lies on one of them (closed form) or at a breakpoint (a jump). Couplings with
+  disjoint supports are independent.
 * *RMS bounds* (one per task and tolerance scale) are outer searches on their multipliers
   :math:`\mu_j` (the Lagrangian keeps the same form with :math:`a_2 + \mu p_2`,
   :math:`a_1 + \mu p_1`): the coupling's value is non-increasing in :math:`\mu` (exchange
