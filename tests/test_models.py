@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import example, given, settings, strategies as st
 
 import seadesign as sd
 from seadesign import energy, model
@@ -165,8 +165,9 @@ def test_non_periodic_smoothing_differentiator():
 
 @settings(max_examples=150, deadline=None)
 @given(st.lists(st.floats(-50, 50), min_size=2, max_size=9, unique=True),
-       st.lists(st.floats(0, 0.05), min_size=8, max_size=8),
+       st.lists(st.floats(0, 0.05), min_size=9, max_size=9),  # one per segment: up to 9 values and zero
        st.lists(st.floats(-80, 80), min_size=1, max_size=30), st.booleans())
+@example(b=[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 0.5, 0.25], a=[0.0] * 9, tau=[0.0], zero=True)  # 10 breakpoints
 def test_piecewise_spring_evaluation_agrees_with_its_matrices(b, a, tau, zero):
     """elongation_rad (O(1) per torque, from the breakpoints' elongations) = elongation_matrix @ α, and
     compliance_at = segment_matrix @ α, at any torque (breakpoints, zero and beyond the outer ones included)."""
