@@ -310,6 +310,9 @@ def test_against_cvxpy(seed, m, n_tasks, zero, frictionless, tol, e_frac, v_frac
 # found by this test: the shared segment's optimum sat at a jump of the subgradient whose computed position
 # carried rounding, and the one-sided values evaluated at it were both the right one (1.4e-6 worse than CVXPY)
 @example(seed=1147638, m=3, e_frac=0.6875, zero=False, lower=0.0)
+# found by this test: a side's multiplier from the polyline 4 ulps short of the vertex where the last segment
+# reaches its lower bound 0 left that segment at 2.4e-19 (interior), which the KKT certificate rejected
+@example(seed=4867, m=7, e_frac=0.138671875, zero=False, lower=0.0)
 def test_both_elongation_sides_active(seed, m, e_frac, zero, lower):
     """Tight elongation bounds on both sides, which share the straddling segment unless zero is a breakpoint."""
     rng = np.random.default_rng(seed)

@@ -119,6 +119,8 @@ _EPS = np.finfo(float).eps
 _LOWER, _UPPER = "min_compliance_rad_per_nm", "max_compliance_rad_per_nm"
 #: Relative slack within which a coupling counts as met or tight (far below FEASIBILITY_RTOL).
 _TIGHT = 1e-12
+#: Relative rounding of a multiplier within which a minimiser counts as arrived at a kink.
+_ARRIVE = 1e-14
 
 
 def _per_sample(con) -> bool:
@@ -634,8 +636,12 @@ class _Curve:
         self._next[:-1], self._next[-1] = PL[1:], PL[-1]
 
     def state(self, lam, left=False):
-        """Minimisers at multiplier ``lam`` (or their limit from below) and their rates dα/dλ."""
-        passed = (self.mu_p < lam) if left else (self.mu_p <= lam)
+        """Minimisers at multiplier ``lam`` (or their limit from below) and their rates dα/dλ.
+
+        A kink whose arrival threshold lies within rounding of ``lam`` (``_ARRIVE``, relative) counts as
+        reached: ``lam`` from the polyline carries rounding, and a minimiser a few ulps of λ short of a
+        box end at zero compliance would otherwise sit a tiny distance above it (found by the tests)."""
+        passed = (self.mu_p < lam) if left else (self.mu_p <= lam * (1 + _ARRIVE))
         k0 = self.top - np.add.reduceat(passed, self.off)
         at = lam <= self.mu_m[k0]
         piece = -(self.a1 + self.Sl[k0] + lam * self.g) / (2 * self.a2)
