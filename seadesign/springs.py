@@ -60,6 +60,21 @@ def segment_matrix(torque_nm, breakpoints_nm) -> np.ndarray:
     return S
 
 
+def _references(b: np.ndarray, a: np.ndarray):
+    """Per segment, a reference torque [N·m] and the elongation there [rad] (see ``elongation_rad``)."""
+    c = b[1:-1]  # the inner breakpoints: segment k is [c_{k-1}, c_k), the outer ones extend
+    z0 = int(np.searchsorted(c, 0.0, side="right"))  # the segment that holds zero torque
+    ref = np.zeros(a.size)
+    ref[z0 + 1:] = c[z0:]  # above zero: each segment's lower breakpoint
+    ref[:z0] = c[:z0]  # below zero: its upper breakpoint
+    # from zero outwards, segment by segment: the elongation at each of those breakpoints
+    widths = np.diff(np.concatenate(([0.0], ref[z0 + 1:])))
+    up = np.add.accumulate(a[z0:-1] * widths) if widths.size else widths
+    widths = np.diff(np.concatenate((ref[:z0], [0.0])))
+    down = -np.add.accumulate((a[1:z0 + 1] * widths)[::-1])[::-1] if widths.size else widths
+    return ref, np.concatenate((down, [0.0], up))
+
+
 def _segment_index(tau: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Segment ``0 … m-1`` of each validated torque (the outer segments extend to ±inf)."""
     return np.searchsorted(b[1:-1], tau, side="right")
@@ -268,13 +283,15 @@ class PiecewiseLinearSpring:
         -----
         Row ``i`` of :func:`elongation_matrix` times the compliances, evaluated in O(1) per torque:
         the elongation is linear with slope :math:`\\alpha_k` on the segment :math:`k` that holds
-        :math:`\\tau`, so :math:`\\delta_s(\\tau) = \\delta_s(b_k) + \\alpha_k(\\tau - b_k)` with the
-        breakpoints' elongations from the matrix.
+        :math:`\\tau`, so :math:`\\delta_s(\\tau) = \\delta_s(c_k) + \\alpha_k(\\tau - c_k)` for a
+        reference point :math:`c_k` of that segment: zero in the segment that holds zero (so
+        :math:`\\delta_s(0) = 0` exactly), else its breakpoint nearer zero, whose elongation is the
+        sum of the segments' lengths times their compliances between it and zero (O(m)).
         """
         tau, b, a = _torque_array(torque_nm), self.breakpoints_nm, self.compliances_rad_per_nm
         k = _segment_index(tau, b)
-        left = b[:-1]
-        return (_elongation_matrix(left, b) @ a)[k] + a[k] * (tau - left[k])
+        ref, at_ref = _references(b, a)
+        return at_ref[k] + a[k] * (tau - ref[k])
 
     def elongation_matrix(self, torque_nm) -> np.ndarray:
         """``A`` with ``elongation_rad(τ) = A @ compliances`` (see :func:`elongation_matrix`).

@@ -32,13 +32,13 @@ from .._checks import MAX_MAGNITUDE, as_array, as_int
 from ..energy import _coulomb_weights, eq9_quadratic_sums
 from ..model import _power, _sign, motor_affine  # the package-internal (unchecked) kernels of eqs. 1 and 8
 from ..parameters import ActuatorParams
-from ..springs import _elongation_matrix, _segment_index
 from .constraints import ElongationLimit, VelocityLimit, sample_intervals
 from .core import build_constraints
 from .errors import InfeasibleDesignError, SolverError
 from .exact import argmin_sorted_batch, argmin_sorted_ranges
 from .problem import as_tasks, compliance_bounds, resolve_breakpoints
 from .report import FEASIBILITY_RTOL
+from .segmentation import segmentation
 
 __all__ = ["BatchDesigns", "design_gear_ratios"]
 
@@ -293,14 +293,6 @@ def _checked(states, cons, actuator, r, feasible, conflicts, compliance, e9, out
                         nan(peaks["u"]), nan(peaks["p"]), active, **extra)
 
 
-def _segment_reduce(values, order, starts, full, m, ufunc, empty):
-    """Per-segment ``ufunc.reduce`` of ``(n, K)`` rows grouped by segment; ``empty`` where a segment has none."""
-    out = np.full((m,) + values.shape[1:], empty)
-    if starts.size:
-        out[full] = ufunc.reduceat(values[order], starts, axis=0)
-    return out
-
-
 def _one_coupling(a2, a1, z, cum, kstart, cnt, r, lo, hi, g, e):
     r"""Minimisers of :math:`\sum_s f_s` on the box with :math:`g\cdot\alpha \le e` tight, for ``R`` ratios at once.
 
@@ -386,7 +378,8 @@ def _nonlinear(tasks, actuator, r, cons, lower, upper, b) -> BatchDesigns:
         tr, wt = t.trajectory, t.weight
         dt = tr.dt_s
         tau, qd, td = tr.torque_nm, tr.velocity_rad_per_s, tr.torque_rate_nm_per_s
-        seg = _segment_index(tau, b)
+        grouping = segmentation(tr, b)  # segments, their samples and elongation rows, cached on the trajectory
+        seg = grouping.segment
         E = np.zeros((m, tau.size))
         E[seg, np.arange(tau.size)] = 1.0  # segment membership: per-segment sums are E @ (per-sample products)
 
@@ -407,10 +400,6 @@ def _nonlinear(tasks, actuator, r, cons, lower, upper, b) -> BatchDesigns:
             ws.append(wt * dt * c1 * np.abs(td[moving]))
             ss.append(seg[moving])
             a0 += wt * dt * (heat * tau.size + c1 * r * np.abs(qd[~moving]).sum())
-        order = np.argsort(seg, kind="stable")
-        cnt = np.bincount(seg, minlength=m)
-        full = cnt > 0
-        starts = (np.cumsum(cnt) - cnt)[full]
         sc = SimpleNamespace(parts=parts, actuator=actuator)
         for k, con in enumerate(cons):
             if not _per_sample(con):
@@ -420,14 +409,14 @@ def _nonlinear(tasks, actuator, r, cons, lower, upper, b) -> BatchDesigns:
             # a compliance-free sample over the bound (an empty interval from below) is named alone, as
             # design_spring names it
             flat_bad[k] |= (lo_i == np.inf).any(axis=0)
-            seg_lo = _segment_reduce(lo_i, order, starts, full, m, np.maximum, -np.inf)
-            seg_hi = _segment_reduce(hi_i, order, starts, full, m, np.minimum, np.inf)
+            seg_lo = grouping.reduce(np.maximum, lo_i, -np.inf)
+            seg_hi = grouping.reduce(np.minimum, hi_i, np.inf)
             up, dn = seg_lo > lo, seg_hi < hi
             lo, lo_by = np.where(up, seg_lo, lo), np.where(up, 2 + k, lo_by)
             hi, hi_by = np.where(dn, seg_hi, hi), np.where(dn, 2 + k, hi_by)
-        rows = _elongation_matrix(np.array([tau.min(), tau.max()]), b)
+        rows = grouping.elongation_rows
         gp, gm = np.maximum(gp, np.max(np.maximum(rows, 0.0), axis=0)), np.maximum(gm, np.max(np.maximum(-rows, 0.0), axis=0))
-        per_task.append((tr, wt, parts, seg))
+        per_task.append((tr, wt, parts, seg, rows))
     # kinks sorted by (segment, z) once for every ratio
     z = np.concatenate(zs) if zs else np.zeros(0)
     w0 = np.concatenate(ws) if ws else np.zeros(0)
@@ -478,8 +467,7 @@ def _nonlinear(tasks, actuator, r, cons, lower, upper, b) -> BatchDesigns:
     # eq. 9 at the optimum from the sums, Σ_s (a2 α² + a1 α) + a0 + r Σ_k w_k |α_s(k) - z_k|
     e9 = np.sum(a2 * af * af + a1 * af, axis=0) + a0 + r * (w0 @ np.abs(af[kseg] - z[:, None]))
     states = []
-    for tr, wt, parts, seg in per_task:
-        rows = _elongation_matrix(np.array([tr.torque_nm.min(), tr.torque_nm.max()]), b)
+    for tr, wt, parts, seg, rows in per_task:
         states.append((tr, wt, parts, af[seg], np.abs(rows @ af).max(axis=0)))  # (n, K): each sample's segment
     outside = np.any(af < lower * (1 - FEASIBILITY_RTOL), axis=0) | np.any(af > upper * (1 + FEASIBILITY_RTOL), axis=0)
     comp = np.where(feasible[None, :], alpha, np.nan).T

@@ -103,14 +103,18 @@ class Segmentation:
         ----------
         ufunc : numpy.ufunc
             E.g. ``numpy.maximum``.
-        values : ndarray, shape (n,)
-            One value per sample.
+        values : ndarray, shape (n,) or (n, K)
+            One value (or a row of ``K``, e.g. one per gear ratio) per sample.
         empty : float
             The result for an empty segment.
+
+        Returns
+        -------
+        ndarray, shape (m,) or (m, K)
         """
-        out = np.full(self.m, empty)
+        out = np.full((self.m,) + values.shape[1:], empty)
         if self.starts.size:
-            out[self.full] = ufunc.reduceat(values[self.order], self.starts)
+            out[self.full] = ufunc.reduceat(values[self.order], self.starts, axis=0)
         return out
 
 
