@@ -287,6 +287,10 @@ def _kkt(trajs, weights, b, lim, alpha):
        frictionless=st.booleans(), tol=st.sampled_from([0.0, 0.0, 0.1]),
        e_frac=st.one_of(st.none(), st.floats(0.2, 1.2)), v_frac=st.one_of(st.none(), st.floats(1.0, 2.0)),
        t_frac=st.one_of(st.none(), st.floats(1.0, 2.0)), upper=st.one_of(st.none(), st.floats(0.01, 0.05)))
+# found by this test in a fresh clone: Clarabel's default gaps left the direct QP 8.5e-6 above the optimum of an
+# energy that nearly cancels (0.018 J); the QP's tolerances were tightened
+@example(seed=3044258, m=3, n_tasks=2, zero=False, frictionless=False, tol=0.0, e_frac=1.0, v_frac=None, t_frac=None,
+         upper=None)
 def test_against_cvxpy(seed, m, n_tasks, zero, frictionless, tol, e_frac, v_frac, t_frac, upper):
     rng = np.random.default_rng(seed)
     trajs = _tasks(rng, n_tasks, int(rng.integers(60, 300)))

@@ -35,6 +35,8 @@ from .constraints import ElongationLimit
 __all__ = ["applies", "solve_once"]
 
 SOLVER_NAME = "CLARABEL (direct QP)"
+#: Clarabel's duality-gap and feasibility tolerances for the direct QP.
+_TOL = 1e-11
 
 
 def applies(problem, objective, constraints) -> bool:
@@ -148,6 +150,10 @@ def solve_once(problem, objective, constraints, lower, upper):
     settings = clarabel.DefaultSettings()
     settings.verbose = False
     settings.iterative_refinement_enable = False  # the point is checked and polished by the caller
+    # Clarabel's default gaps (1e-8) are relative to the normalised QP, whose constant parts can dwarf an
+    # energy that nearly cancels: such a design stopped 8.5e-6 (relative) above the optimum (found by
+    # tests/test_separable.py). Tighter gaps cost an iteration or two
+    settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = _TOL
     t0 = time.perf_counter()
     sol = clarabel.DefaultSolver(P, q, A, b, [clarabel.NonnegativeConeT(A.shape[0])], settings).solve()
     elapsed = time.perf_counter() - t0
