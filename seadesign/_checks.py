@@ -13,6 +13,8 @@ import numbers
 
 import numpy as np
 
+from .units import to_si
+
 __all__ = [
     "as_float",
     "as_bounded",
@@ -39,6 +41,7 @@ def as_float(name: str, value) -> float:
     """Return ``value`` as a finite float or raise naming ``name``."""
     if type(value) is float and math.isfinite(value):  # the common case, without the ABC checks below
         return value
+    value = to_si(name, value)
     if isinstance(value, bool) or not isinstance(value, (numbers.Real, np.floating, np.integer)):
         if isinstance(value, np.ndarray) and value.ndim == 0 and np.issubdtype(value.dtype, np.number):
             value = value.item()
@@ -101,6 +104,7 @@ def as_array(name: str, value, *, ndim: int = 1, min_length: int = 1, finite: bo
     Complex, boolean, string and object values are refused (never silently
     converted); ``max_abs`` bounds the magnitude (e.g. ``MAX_MAGNITUDE``).
     """
+    value = to_si(name, value)
     if isinstance(value, (str, bytes)) or value is None:
         raise TypeError(f"{name} must be an array of numbers, got {type(value).__name__} {_show(value)}")
     probe = np.asarray(value) if not isinstance(value, np.ndarray) else value

@@ -158,6 +158,12 @@ class SpringDesign:
     peak_voltage_v = property(lambda self: self._max("peak_voltage_v"), doc="Eq. 5 with friction [V].")
     peak_power_w = property(lambda self: self._max("peak_power_w"), doc="Largest i·v with friction [W].")
 
+    def spec(self, **options):
+        """The design's spec sheet (:func:`seadesign.spec.spec_sheet`): dict, JSON, CSV, Markdown and a figure."""
+        from ..spec import spec_sheet
+
+        return spec_sheet(self, **options)
+
     def summary(self) -> str:
         """A short human-readable report."""
         if isinstance(self.spring, LinearSpring):
