@@ -10,10 +10,17 @@ schema (the ``true_*`` columns are optional: a real bench does not have them).
 against its own manifest) by name and joint; :func:`gait_trajectory` reads any CSV in that
 layout (``knee_time, knee_position, …``; torques in N·m/kg), e.g. a user's own, scaled by a
 body mass.
+
+The data ship with the package: the top-level ``data/`` folder of the repository is the
+sub-package ``seadesign._data`` of a wheel (setuptools ``package-dir``), found with
+:mod:`importlib` (:func:`data_root`) in a wheel, in an editable install and in a checkout.
 """
 
 from __future__ import annotations
 
+import importlib
+import importlib.util
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +34,8 @@ __all__ = [
     "BENCH_COLUMNS",
     "OPTIONAL_COLUMNS",
     "SchemaError",
+    "data_root",
+    "data_path",
     "bench_dir",
     "read_log",
     "load_bench",
@@ -66,9 +75,95 @@ class SchemaError(ValueError):
     """A log or CSV does not match the expected schema."""
 
 
+#: The sub-package that holds the shipped data (the repository's top-level ``data/`` folder).
+DATA_PACKAGE = "seadesign._data"
+
+
+def data_root() -> Path:
+    """The folder of the shipped data (``gait/``, ``motors/``, ``bench/``, ...), found with :mod:`importlib`.
+
+    A wheel installs the repository's ``data/`` as the package ``seadesign._data``; an editable
+    install maps that package to the checkout's ``data/`` (setuptools' editable finder does not
+    import a sub-package without ``__init__.py``, so the mapping is read from the finder, or, in a
+    checkout on ``sys.path``, taken from beside the package) and registers it, so that
+    ``importlib.resources.files("seadesign._data")`` works in every case.
+
+    Raises
+    ------
+    FileNotFoundError
+        The data are not installed (the message says where they were looked for).
+    """
+    module = sys.modules.get(DATA_PACKAGE)
+    if module is None:
+        try:
+            module = importlib.import_module(DATA_PACKAGE)
+        except ModuleNotFoundError:
+            module = _register_data_package()
+    for entry in getattr(module, "__path__", ()):
+        if Path(entry).is_dir():
+            return Path(entry)
+    raise FileNotFoundError(f"the package data ({DATA_PACKAGE}) are not installed: no folder in "
+                            f"{list(getattr(module, '__path__', []))}; reinstall seadesign")
+
+
+def _register_data_package():
+    """``seadesign._data`` as a package over the checkout's ``data/`` (editable install or checkout)."""
+    from importlib.resources.abc import TraversableResources
+
+    class _FolderResources(TraversableResources):  # importlib.resources.files() of the registered package
+        def __init__(self, folder: Path):
+            self.folder = folder
+
+        def files(self):
+            return self.folder
+
+    class _FolderLoader:
+        def __init__(self, folder: Path):
+            self.folder = folder
+
+        def create_module(self, spec):
+            return None
+
+        def exec_module(self, module):
+            return None
+
+        def get_resource_reader(self, name):
+            return _FolderResources(self.folder)
+
+    candidates = []
+    for finder in sys.meta_path:  # setuptools' editable finder (PEP 660) keeps {package: folder}
+        mapping = getattr(sys.modules.get(getattr(finder, "__module__", "")), "MAPPING", None)
+        if isinstance(mapping, dict) and DATA_PACKAGE in mapping:
+            candidates.append(Path(mapping[DATA_PACKAGE]))
+    candidates.append(Path(__file__).resolve().parents[1] / "data")  # a checkout on sys.path
+    for folder in candidates:
+        if folder.is_dir():
+            spec = importlib.util.spec_from_loader(DATA_PACKAGE, _FolderLoader(folder), is_package=True)
+            spec.submodule_search_locations = [str(folder)]
+            module = importlib.util.module_from_spec(spec)
+            sys.modules[DATA_PACKAGE] = module
+            return module
+    raise FileNotFoundError(f"the package data ({DATA_PACKAGE}) are not installed; looked in "
+                            f"{[str(c) for c in candidates]}; reinstall seadesign")
+
+
+def data_path(*parts: str) -> Path:
+    """A file or folder of the shipped data, e.g. ``data_path("gait", "walk_Winter.csv")``.
+
+    Parameters
+    ----------
+    *parts : str
+        Path components below the data folder (:func:`data_root`).
+    """
+    for p in parts:
+        if not isinstance(p, str) or not p or Path(p).is_absolute() or ".." in Path(p).parts:
+            raise ValueError(f"parts must be relative names inside the data folder, got {p!r}")
+    return data_root().joinpath(*parts)
+
+
 def bench_dir() -> Path:
-    """The committed simulated data set, ``data/bench`` beside the package."""
-    return Path(__file__).resolve().parents[1] / "data" / "bench"
+    """The shipped simulated data set, ``data/bench`` (:func:`data_path`)."""
+    return data_path("bench")
 
 
 def load_manifest(folder=None) -> dict:
@@ -366,8 +461,8 @@ class GaitDataError(ValueError):
 
 
 def gait_dir() -> Path:
-    """The committed public gait data set, ``data/gait`` beside the package."""
-    return Path(__file__).resolve().parents[1] / "data" / "gait"
+    """The shipped public gait data set, ``data/gait`` (:func:`data_path`)."""
+    return data_path("gait")
 
 
 def load_gait_manifest(folder=None) -> dict:
