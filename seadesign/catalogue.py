@@ -36,7 +36,6 @@ what was left out).
 
 from __future__ import annotations
 
-import bisect
 import csv
 import hashlib
 import json
@@ -44,7 +43,6 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
 
 __all__ = ["CatalogueError", "CatalogueMotor", "Gearbox", "Catalogue", "catalogues_dir", "load_catalogue",
            "load_motor_csv", "load_gearbox_csv", "FILE_CONVENTIONS", "NO_LOAD_TOLERANCE", "verify_manifest",
@@ -247,8 +245,10 @@ class Catalogue:
 
 
 def catalogues_dir() -> Path:
-    """The shipped catalogues, ``data/catalogues`` beside the package (as :func:`seadesign.data.gait_dir`)."""
-    return Path(__file__).resolve().parents[1] / "data" / "catalogues"
+    """The shipped catalogues, ``data/catalogues`` (:func:`seadesign.data.data_path`, as the gait data)."""
+    from .data import data_path
+
+    return data_path("catalogues")
 
 
 def verify_manifest(folder=None) -> int:
@@ -497,65 +497,6 @@ def load_gearbox_csv(path, on_inconsistent: str = "raise", rejected=None) -> dic
     return out
 
 
-def load_compatibility_csv(path, motor_keys, gearbox_keys, known_motors=None, known_gearboxes=None) -> tuple:
-    """Compatible pairs of one MGDB compatibility file: ``(pairs kept, pairs listed)``.
-
-    The first entry of a row is a motor key, the others gearbox keys or partial keys ending in ``*``
-    (every gearbox whose key starts with the rest). Entries naming a record that was set aside as
-    inconsistent (in ``known_*`` but not in ``*_keys``) are dropped; entries naming nothing are errors.
-
-    Parameters
-    ----------
-    path : path
-    motor_keys, gearbox_keys : collection of str
-        The loaded (kept) records.
-    known_motors, known_gearboxes : collection of str, optional
-        Every record of the files, kept or set aside (default: the kept ones).
-    """
-    path = Path(path)
-    known_motors = set(motor_keys) if known_motors is None else set(known_motors)
-    known_gearboxes = sorted(gearbox_keys if known_gearboxes is None else known_gearboxes)
-    kept_g = set(gearbox_keys)
-    known_set = set(known_gearboxes)
-    try:
-        lines = path.read_text(encoding="utf-8-sig").splitlines()
-    except OSError as exc:
-        raise CatalogueError(f"{path}: cannot be read ({exc})") from None
-    pairs, seen, listed = [], set(), 0
-    for line, row in enumerate(csv.reader(lines), start=1):
-        row = [c.strip() for c in row]
-        if not row or not row[0]:
-            continue
-        mk = row[0]
-        if mk not in known_motors:
-            raise CatalogueError(f"{path.name}:{line} field 'motor': unknown motor key {mk!r}")
-        for col, entry in enumerate(row[1:], start=2):
-            if not entry:
-                continue
-            if entry.endswith("*"):
-                prefix = entry[:-1]
-                lo = bisect.bisect_left(known_gearboxes, prefix)
-                hits = []
-                while lo < len(known_gearboxes) and known_gearboxes[lo].startswith(prefix):
-                    hits.append(known_gearboxes[lo])
-                    lo += 1
-                if not hits:
-                    raise CatalogueError(f"{path.name}:{line} field 'gearbox {col}': partial key {entry!r} "
-                                         "matches no gearbox")
-            else:
-                if entry not in known_set:
-                    raise CatalogueError(f"{path.name}:{line} field 'gearbox {col}': unknown gearbox key {entry!r}")
-                hits = [entry]
-            for gk in hits:
-                if (mk, gk) in seen:
-                    continue
-                seen.add((mk, gk))
-                listed += 1
-                if mk in motor_keys and gk in kept_g:
-                    pairs.append((mk, gk))
-    return pairs, listed
-
-
 def _relative(path: Path) -> str:
     try:
         return path.resolve().relative_to((catalogues_dir() / "mgdb").resolve()).as_posix()
@@ -617,6 +558,8 @@ def load_catalogue(manufacturers=("Maxon", "Faulhaber"), *, folder=None, user_fo
             if dup:
                 raise CatalogueError(f"{f.name}: gearbox key(s) {sorted(dup)[:3]} already defined in another file")
             gearboxes.update(got)
+    from .compatibility import load_compatibility_csv
+
     pairs, listed = [], {}
     for d in dirs:
         for f in sorted(d.glob("*_compatibility.csv")):
@@ -631,3 +574,4 @@ def _raw_keys(path: Path) -> dict:
     with open(path, encoding="utf-8-sig", newline="") as fh:
         rows = list(csv.reader(fh))
     return {r[0].strip(): None for r in rows[1:] if r and r[0].strip()}
+
