@@ -40,12 +40,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._checks import as_array, as_bool, as_int, as_nonnegative, as_positive
+from ._checks import as_array, as_bool, as_float, as_int, as_nonnegative, as_positive
 from .design import InfeasibleDesignError, SolverError, design_spring
-from .design.problem import as_tasks
+from .selection import _tasks
+from .thermal import ABSOLUTE_ZERO_C, MODEL_CEILING_C
 from .model import motor_current_a
 from .motors import Motor, actuator_from_motor, load_catalogue, thermal_from_motor
 from .parameters import ActuatorParams
+from .selection import pareto_mask  # re-exported: the one implementation (validated, O(n log n))
 
 __all__ = ["design_actuator", "Selection", "LIMITS", "SIZE_MEASURES", "pareto_mask", "hour_winding_temperature_c",
            "candidate_actuator"]
@@ -194,23 +196,6 @@ def _chunk(jobs, tasks, base, limits, inductance, extra, segments, design_kw):
     return [_one(m, r, tasks, base, limits, inductance, extra, segments, design_kw) for m, r in jobs]
 
 
-def pareto_mask(cost_a, cost_b) -> np.ndarray:
-    """True where no other point is at least as good in both costs and better in one (both minimised).
-
-    Parameters
-    ----------
-    cost_a, cost_b : array_like
-        The two costs of each point (NaN: never on the front).
-    """
-    a, b = np.asarray(cost_a, dtype=float), np.asarray(cost_b, dtype=float)
-    ok = np.isfinite(a) & np.isfinite(b)
-    out = np.zeros(a.shape, dtype=bool)
-    for i in np.flatnonzero(ok):
-        dominated = ok & (a <= a[i]) & (b <= b[i]) & ((a < a[i]) | (b < b[i]))
-        out[i] = not dominated.any()
-    return out
-
-
 @dataclass(frozen=True)
 class Selection:
     """The result of :func:`design_actuator`.
@@ -332,11 +317,13 @@ def design_actuator(tasks, motors=None, gear_ratios=None, *, weights=None, coulo
     from tqdm import tqdm
 
     t0 = time.perf_counter()
-    task_list = as_tasks(tasks, weights)
+    task_list = _tasks(tasks, weights)
     motor_list = _motors(motors)
     if gear_ratios is None:
         raise TypeError("gear_ratios is required (an array of gear ratios)")
-    ratios = as_array("gear_ratios", np.atleast_1d(np.asarray(gear_ratios, dtype=float)))
+    # checked as given: a string, a boolean or a string element is refused, never converted
+    ratios = as_array("gear_ratios", gear_ratios if isinstance(gear_ratios, (list, tuple, np.ndarray))
+                      else [gear_ratios])
     if np.any(ratios <= 0):
         raise ValueError(f"gear_ratios must be positive, got min {ratios.min()!r}")
     bad = set(limits) - set(LIMITS) if not isinstance(limits, str) else {limits}
@@ -348,6 +335,10 @@ def design_actuator(tasks, motors=None, gear_ratios=None, *, weights=None, coulo
     if missing:
         raise ValueError(f"size={size!r} is not published for motor(s) {missing}; choose another size measure")
     segments = as_int("segments", segments, minimum=1)
+    ambient_temperature_c = as_float("ambient_temperature_c", ambient_temperature_c)
+    if not ABSOLUTE_ZERO_C < ambient_temperature_c < MODEL_CEILING_C:
+        raise ValueError(f"ambient_temperature_c must be a temperature in ({ABSOLUTE_ZERO_C}, {MODEL_CEILING_C}) °C, "
+                         f"got {ambient_temperature_c!r}")
     base = dict(coulomb_friction_nm=as_nonnegative("coulomb_friction_nm", coulomb_friction_nm),
                 gear_efficiency=as_positive("gear_efficiency", gear_efficiency),
                 direction_dependent=as_bool("direction_dependent", direction_dependent), **(transmission or {}))

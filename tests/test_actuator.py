@@ -324,3 +324,43 @@ def test_random_trajectories_with_efficiency_agree_with_cvxpy():
     d = design_spring(tr, a, segments=4)
     cv = design_spring(tr, a, segments=4, method="cvxpy")
     assert d.objective_value == pytest.approx(cv.objective_value, rel=1e-5, abs=1e-6)
+
+
+# ----------------------------------------------------------------------------- refused, never coerced
+@pytest.mark.parametrize("ratios", ["50", ["30", "60"], [True], np.array([True, False])])
+def test_gear_ratios_are_checked_not_coerced(ratios):
+    with pytest.raises(TypeError, match="gear_ratios"):
+        design_actuator([WALK], ["tmotor_u8_kv100_table_i"], ratios, coulomb_friction_nm=0.036, progress=False)
+
+
+def test_a_scalar_gear_ratio_is_one_candidate():
+    sel = design_actuator([WALK], ["tmotor_u8_kv100_table_i"], 50, coulomb_friction_nm=0.036, progress=False)
+    assert sel.candidates["gear_ratio"].tolist() == [50.0]
+
+
+def test_tasks_none_names_tasks():
+    with pytest.raises(TypeError, match=r"^tasks must"):
+        design_actuator(None, ["tmotor_u8_kv100_table_i"], [50], coulomb_friction_nm=0.036, progress=False)
+
+
+@pytest.mark.parametrize("amb", [float("nan"), float("inf"), 1e6, -300.0, "25", True])
+def test_ambient_temperature_is_checked(amb):
+    with pytest.raises((TypeError, ValueError), match="ambient_temperature_c"):
+        design_actuator([WALK], ["tmotor_u8_kv100_table_i"], [50], coulomb_friction_nm=0.036, progress=False,
+                        ambient_temperature_c=amb)
+
+
+@pytest.mark.parametrize("a, b", [(None, [1.0]), ([1.0], None), ("ab", [1.0]), ([1.0, 2.0], [1.0])])
+def test_pareto_mask_refuses_bad_costs(a, b):
+    with pytest.raises((TypeError, ValueError), match="cost_"):
+        pareto_mask(a, b)
+
+
+def test_pareto_mask_against_pairwise_dominance():
+    rng = np.random.default_rng(5)
+    a, b = rng.integers(0, 6, 60).astype(float), rng.integers(0, 6, 60).astype(float)
+    a[3] = np.nan
+    ref = np.array([np.isfinite(a[i]) and not any(
+        np.isfinite(a[j]) and a[j] <= a[i] and b[j] <= b[i] and (a[j] < a[i] or b[j] < b[i]) for j in range(60))
+        for i in range(60)])
+    np.testing.assert_array_equal(pareto_mask(a, b), ref)
