@@ -11,13 +11,13 @@ against its own manifest) by name and joint; :func:`gait_trajectory` reads any C
 layout (``knee_time, knee_position, …``; torques in N·m/kg), e.g. a user's own, scaled by a
 body mass.
 
-The data ship with the package: the top-level ``data/`` folder of the repository is the
-sub-package ``seadesign._data`` of a wheel (setuptools ``package-dir``), found with
-:mod:`importlib` (:func:`data_root`) in a wheel, in an editable install and in a checkout.
+The data ship with the package: the repository's ``data/`` is the sub-package ``seadesign._data``
+of a wheel (setuptools ``package-dir``), found by :func:`data_root` wherever the package is installed.
 """
 
 from __future__ import annotations
 
+import hashlib
 import importlib
 import importlib.util
 import sys
@@ -27,6 +27,7 @@ import numpy as np
 import pandas as pd
 
 from ._checks import MAX_MAGNITUDE, as_bool, as_int, as_positive
+from .plausibility import check_body_mass, check_gait_columns
 from .parameters import ActuatorParams, load_json_file
 from .trajectories import LoadTrajectory, spectral_derivatives
 
@@ -80,18 +81,11 @@ DATA_PACKAGE = "seadesign._data"
 
 
 def data_root() -> Path:
-    """The folder of the shipped data (``gait/``, ``motors/``, ``bench/``, ...), found with :mod:`importlib`.
+    """The folder of the shipped data (``gait/``, ``motors/``, ``bench/``, ...): the package ``seadesign._data``.
 
-    A wheel installs the repository's ``data/`` as the package ``seadesign._data``; an editable
-    install maps that package to the checkout's ``data/`` (setuptools' editable finder does not
-    import a sub-package without ``__init__.py``, so the mapping is read from the finder, or, in a
-    checkout on ``sys.path``, taken from beside the package) and registers it, so that
-    ``importlib.resources.files("seadesign._data")`` works in every case.
-
-    Raises
-    ------
-    FileNotFoundError
-        The data are not installed (the message says where they were looked for).
+    A wheel installs ``data/`` as that package. setuptools' editable finder does not import a sub-package
+    without ``__init__.py``: the folder is then read from its mapping (or, in a checkout, taken from beside
+    the package) and registered, so that ``importlib.resources.files("seadesign._data")`` works everywhere.
     """
     module = sys.modules.get(DATA_PACKAGE)
     if module is None:
@@ -99,77 +93,54 @@ def data_root() -> Path:
             module = importlib.import_module(DATA_PACKAGE)
         except ModuleNotFoundError:
             module = _register_data_package()
-    for entry in getattr(module, "__path__", ()):
-        if Path(entry).is_dir():
-            return Path(entry)
-    raise FileNotFoundError(f"the package data ({DATA_PACKAGE}) are not installed: no folder in "
-                            f"{list(getattr(module, '__path__', []))}; reinstall seadesign")
+    folders = [Path(p) for p in getattr(module, "__path__", ()) if Path(p).is_dir()]
+    if not folders:
+        raise FileNotFoundError(f"the package data ({DATA_PACKAGE}) are not installed; reinstall seadesign")
+    return folders[0]
 
 
 def _register_data_package():
     """``seadesign._data`` as a package over the checkout's ``data/`` (editable install or checkout)."""
     from importlib.resources.abc import TraversableResources
 
-    class _FolderResources(TraversableResources):  # importlib.resources.files() of the registered package
-        def __init__(self, folder: Path):
-            self.folder = folder
+    class FolderLoader(TraversableResources):  # loader and resource reader of one folder (self.folder)
+        files = lambda self: self.folder  # noqa: E731
+        create_module = exec_module = lambda self, arg: None  # noqa: E731
+        get_resource_reader = lambda self, name: self  # noqa: E731
 
-        def files(self):
-            return self.folder
-
-    class _FolderLoader:
-        def __init__(self, folder: Path):
-            self.folder = folder
-
-        def create_module(self, spec):
-            return None
-
-        def exec_module(self, module):
-            return None
-
-        def get_resource_reader(self, name):
-            return _FolderResources(self.folder)
-
-    candidates = []
-    for finder in sys.meta_path:  # setuptools' editable finder (PEP 660) keeps {package: folder}
-        mapping = getattr(sys.modules.get(getattr(finder, "__module__", "")), "MAPPING", None)
-        if isinstance(mapping, dict) and DATA_PACKAGE in mapping:
-            candidates.append(Path(mapping[DATA_PACKAGE]))
+    mappings = [getattr(sys.modules.get(getattr(f, "__module__", "")), "MAPPING", None) for f in sys.meta_path]
+    candidates = [Path(m[DATA_PACKAGE]) for m in mappings if isinstance(m, dict) and DATA_PACKAGE in m]
     candidates.append(Path(__file__).resolve().parents[1] / "data")  # a checkout on sys.path
-    for folder in candidates:
-        if folder.is_dir():
-            spec = importlib.util.spec_from_loader(DATA_PACKAGE, _FolderLoader(folder), is_package=True)
-            spec.submodule_search_locations = [str(folder)]
-            module = importlib.util.module_from_spec(spec)
-            sys.modules[DATA_PACKAGE] = module
-            return module
+    for folder in (c for c in candidates if c.is_dir()):
+        loader = FolderLoader()
+        loader.folder = folder
+        spec = importlib.util.spec_from_loader(DATA_PACKAGE, loader, is_package=True)
+        spec.submodule_search_locations = [str(folder)]
+        return sys.modules.setdefault(DATA_PACKAGE, importlib.util.module_from_spec(spec))
     raise FileNotFoundError(f"the package data ({DATA_PACKAGE}) are not installed; looked in "
                             f"{[str(c) for c in candidates]}; reinstall seadesign")
 
 
 def data_path(*parts: str) -> Path:
-    """A file or folder of the shipped data, e.g. ``data_path("gait", "walk_Winter.csv")``.
-
-    Parameters
-    ----------
-    *parts : str
-        Path components below the data folder (:func:`data_root`).
-    """
-    for p in parts:
-        if not isinstance(p, str) or not p or Path(p).is_absolute() or ".." in Path(p).parts:
-            raise ValueError(f"parts must be relative names inside the data folder, got {p!r}")
+    """A file or folder of the shipped data, e.g. ``data_path("gait", "walk_Winter.csv")`` (:func:`data_root`)."""
+    bad = [p for p in parts if not isinstance(p, str) or not p or Path(p).is_absolute() or ".." in Path(p).parts]
+    if bad:
+        raise ValueError(f"parts must be relative names inside the data folder, got {bad!r}")
     return data_root().joinpath(*parts)
 
 
 def bench_dir() -> Path:
-    """The shipped simulated data set, ``data/bench`` (:func:`data_path`)."""
-    return data_path("bench")
+    """The shipped simulated data set, ``data/bench`` (:func:`data_root`)."""
+    return data_root() / "bench"
 
 
 def load_manifest(folder=None) -> dict:
     """The data set's ``manifest.json`` (generator configuration, seed, SHA-256 of each file).
 
-    ``folder`` defaults to :func:`bench_dir`.
+    Parameters
+    ----------
+    folder : path, optional
+        Folder holding the manifest (default: the committed data set, :func:`bench_dir`).
 
     Raises
     ------
@@ -178,12 +149,6 @@ def load_manifest(folder=None) -> dict:
     ValueError
         The manifest is not valid JSON, repeats a key, or is not a JSON object
         (:class:`SchemaError`); the message names the file (and the line).
-    
-
-    Parameters
-    ----------
-    folder : path, optional
-        Folder holding the manifest (default: the committed data set).
     """
     folder = _as_folder(folder) if folder is not None else bench_dir()
     return _manifest_object(folder / "manifest.json", f"no manifest.json in {folder}")
@@ -461,8 +426,8 @@ class GaitDataError(ValueError):
 
 
 def gait_dir() -> Path:
-    """The shipped public gait data set, ``data/gait`` (:func:`data_path`)."""
-    return data_path("gait")
+    """The shipped public gait data set, ``data/gait`` (:func:`data_root`)."""
+    return data_root() / "gait"
 
 
 def load_gait_manifest(folder=None) -> dict:
@@ -487,14 +452,8 @@ def gait_names() -> list[str]:
     return list(load_gait_manifest()["files"])
 
 
-def _sha256(path: Path) -> str:
-    import hashlib
-
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
 def gait(name: str, joint: str = "knee", body_mass_kg: float = 70.0, derivatives: str = "published",
-         allow_open: bool = True, verify: bool = True) -> LoadTrajectory:
+         allow_open: bool = True, verify: bool = True, max_harmonic: int | None = None) -> LoadTrajectory:
     """One committed public gait trajectory by name and joint, scaled by a body mass.
 
     Parameters
@@ -511,6 +470,8 @@ def gait(name: str, joint: str = "knee", body_mass_kg: float = 70.0, derivatives
         As in :func:`gait_trajectory`.
     verify : bool, default True
         Check the file's SHA-256 against ``data/gait/manifest.json``.
+    max_harmonic : int, optional
+        As in :func:`gait_trajectory`.
 
     Raises
     ------
@@ -528,16 +489,17 @@ def gait(name: str, joint: str = "knee", body_mass_kg: float = 70.0, derivatives
     if not path.is_file():
         raise GaitDataError(f"{path} is missing (listed in data/gait/manifest.json)")
     if verify:
-        got = _sha256(path)
+        got = hashlib.sha256(path.read_bytes()).hexdigest()
         if got != entry["sha256"]:
             raise GaitDataError(f"{entry['file']} was modified: SHA-256 {got} differs from the manifest's "
                                 f"{entry['sha256']}; restore it from SOURCE.md's repository and commit")
     return gait_trajectory(path, joint, body_mass_kg, derivatives=derivatives, allow_open=allow_open,
-                           label=f"{name} {joint} ({as_positive('body_mass_kg', body_mass_kg):g} kg)")
+                           max_harmonic=max_harmonic, label=f"{name} {joint} ({as_positive('body_mass_kg', body_mass_kg):g} kg)")
 
 
 def gait_trajectory(path, joint: str = "knee", body_mass_kg: float = 70.0, derivatives: str = "published",
-                    allow_open: bool = True, label: str | None = None) -> LoadTrajectory:
+                    allow_open: bool = True, label: str | None = None,
+                    max_harmonic: int | None = None) -> LoadTrajectory:
     """Read a gait-trajectory CSV (the public data set's layout, or a user's own) into a :class:`LoadTrajectory`.
 
     Parameters
@@ -568,6 +530,8 @@ def gait_trajectory(path, joint: str = "knee", body_mass_kg: float = 70.0, deriv
         :meth:`~seadesign.trajectories.LoadTrajectory.from_samples`.
     label : str, optional
         Name shown in plots (default: file, joint and mass).
+    max_harmonic : int, optional
+        With ``"spectral"``: keep harmonics up to this order (a Fourier fit, e.g. 10 as the authors' toolbox).
 
     Raises
     ------
@@ -590,6 +554,10 @@ def gait_trajectory(path, joint: str = "knee", body_mass_kg: float = 70.0, deriv
     allow_open = as_bool("allow_open", allow_open)
     if label is not None and not isinstance(label, str):
         raise TypeError(f"label must be a str, got {label!r}")
+    if max_harmonic is not None:
+        max_harmonic = as_int("max_harmonic", max_harmonic, minimum=1)
+        if derivatives != "spectral":
+            raise ValueError(f"max_harmonic={max_harmonic} needs derivatives='spectral', got {derivatives!r}")
     path = _as_folder(path)
     if not path.is_file():
         raise FileNotFoundError(f"gait CSV {path} does not exist or is not a file")
@@ -611,6 +579,9 @@ def gait_trajectory(path, joint: str = "knee", body_mass_kg: float = 70.0, deriv
             raise SchemaError(f"{path.name}: column {c!r} has a non-finite, non-numeric or huge (above "
                               f"{MAX_MAGNITUDE:g}) value at line {i + 2} (data row {i}): {df[c].iloc[i]!r}")
     g = {s: df[f"{joint}_{s}"].to_numpy(dtype=float) for s in GAIT_SUFFIXES}
+    check_body_mass(m, stacklevel=3)  # unit mistakes: warnings naming the likely cause
+    check_gait_columns(g["time"], g["position"], g["torque"], velocity_rad_per_s=g["velocity"],
+                       where=f"{path.name} ({joint}_* columns)", stacklevel=3)
     peak = max(float(np.max(np.abs(g[s]))) for s in ("torque", "torqueFirstDerivative", "torqueSecondDerivative"))
     if m * peak > MAX_MAGNITUDE:
         raise ValueError(f"body_mass_kg={m!r} scales the torques of {path.name} (peak {peak:g} per kg) above "
@@ -619,7 +590,7 @@ def gait_trajectory(path, joint: str = "knee", body_mass_kg: float = 70.0, deriv
     try:
         if derivatives == "spectral":
             return LoadTrajectory.from_samples(g["time"], g["position"], m * g["torque"], periodic=True,
-                                               allow_open=allow_open, label=name)
+                                               allow_open=allow_open, max_harmonic=max_harmonic, label=name)
         if not allow_open:  # the closure check of from_samples (value and slope), on the file's samples
             LoadTrajectory.from_samples(g["time"], g["position"], m * g["torque"], periodic=True, allow_open=False)
         return LoadTrajectory(g["time"], g["position"], g["velocity"], g["acceleration"], m * g["torque"],
