@@ -107,7 +107,11 @@ def as_array(name: str, value, *, ndim: int = 1, min_length: int = 1, finite: bo
     value = to_si(name, value)
     if isinstance(value, (str, bytes)) or value is None:
         raise TypeError(f"{name} must be an array of numbers, got {type(value).__name__} {_show(value)}")
-    probe = np.asarray(value) if not isinstance(value, np.ndarray) else value
+    try:
+        probe = np.asarray(value) if not isinstance(value, np.ndarray) else value
+    except ValueError as exc:  # a ragged nesting: numpy's "inhomogeneous shape" would not name the argument
+        raise ValueError(f"{name} must be a rectangular array of numbers (every row the same length), got "
+                         f"{_show(value)} ({exc})") from None
     if probe.dtype.kind in "cbUSO" and not (probe.dtype.kind == "O" and _all_real(probe)):
         kind = {"c": "complex", "b": "boolean", "U": "string", "S": "bytes", "O": "object"}[probe.dtype.kind]
         raise TypeError(f"{name} must be an array of real numbers, got a {kind} array {_show(value)}")

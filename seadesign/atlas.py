@@ -15,12 +15,9 @@ and returns tidy :class:`pandas.DataFrame` rows that the chapter prints:
 * :func:`derivative_comparison` — the optimum from the published derivative
   columns against the one from re-differentiating the cycle spectrally, with
   the computed reason for the difference;
-* :func:`activity_mix` — one spring for a weighted mix of activities, every
-  activity's constraints enforced, the cost of the compromise on each activity
-  and the cross-feasibility of the single-activity optima;
-* :func:`variation_study` — body mass over a range and cadence (time scaling),
-  spring and motor tolerances: robust against nominal design, with Monte Carlo
-  violation rates;
+* :func:`activity_mix` and :func:`variation_study` (in :mod:`seadesign.atlas_studies`,
+  re-exported here) — one spring for a mix of activities, and robust against
+  nominal design under body mass, cadence and tolerances;
 * :func:`nonlinear_gain` — the energy a piecewise-linear spring saves against
   the best linear one.
 
@@ -38,12 +35,15 @@ import pandas as pd
 
 from . import data as _data
 from . import tasks as _tasks
+from ._atlas_checks import (CONSTRAINT_SHORT, _check_limits, _check_mapping, _check_records, _check_traj, _str_sequence,
+                            _task_key, short_conflicts)
 from ._checks import MAX_MAGNITUDE, as_array, as_bounded, as_int, as_nonnegative, as_positive
-from .design import InfeasibleDesignError, Task, design_spring
+from .atlas_studies import MAX_DRAWS, activity_mix, variation_study
+from .design import InfeasibleDesignError, design_spring
 from .energy import approximation_gap, energy_convex
 from .model import motor_current_a
 from .parameters import ActuatorParams, ThermalParams
-from .thermal import winding_temperature_constant_current
+from .thermal import ThermalRunawayError, winding_temperature_constant_current
 from .trajectories import LoadTrajectory, OpenCycleWarning, cycle_gap
 
 __all__ = [
@@ -63,60 +63,6 @@ __all__ = [
     "variation_study",
     "nonlinear_gain",
 ]
-
-#: Short names of :func:`~seadesign.design.design_spring`'s constraint names, for tables.
-CONSTRAINT_SHORT = {
-    "max_velocity_rad_per_s (peak)": "velocity",
-    "max_elongation_rad": "elongation",
-    "max_voltage_v": "voltage",
-    "min_compliance_rad_per_nm": "min compliance",
-    "max_compliance_rad_per_nm": "max compliance",
-}
-
-
-#: Most Monte Carlo draws :func:`variation_study` runs (each draw keeps a few floats per design).
-MAX_DRAWS = 10**7
-
-
-def _check_traj(name: str, traj) -> None:
-    if not isinstance(traj, LoadTrajectory):
-        raise TypeError(f"{name} must be a LoadTrajectory, got {type(traj).__name__}")
-
-
-def _check_limits(limits) -> None:
-    if not isinstance(limits, dict):
-        raise TypeError(f"limits must be a dict of design_spring keywords (e.g. paper_limits()), got {limits!r:.80}")
-
-
-def _check_records(actuator, thermal=None, need_thermal=False) -> None:
-    if not isinstance(actuator, ActuatorParams):
-        raise TypeError(f"actuator must be an ActuatorParams, got {type(actuator).__name__}")
-    if need_thermal and not isinstance(thermal, ThermalParams):
-        raise TypeError(f"thermal must be a ThermalParams, got {type(thermal).__name__}")
-
-
-def _check_mapping(name: str, value, key_check=None) -> None:
-    """A non-empty dict whose values are trajectories (and whose keys pass ``key_check``), or raise naming it."""
-    if not isinstance(value, dict) or not value:
-        raise TypeError(f"{name} must be a non-empty dict of LoadTrajectory, got {value!r:.80}")
-    for k, v in value.items():
-        if key_check is not None:
-            key_check(k)
-        _check_traj(f"{name}[{k!r}]", v)
-
-
-def _task_key(key) -> None:
-    if not (isinstance(key, tuple) and len(key) == 2 and all(isinstance(x, str) for x in key)):
-        raise ValueError(f"loads: keys must be (name, joint) pairs of str, got {key!r}")
-
-
-def _str_sequence(name: str, value) -> list:
-    if isinstance(value, str) or not hasattr(value, "__iter__"):
-        raise TypeError(f"{name} must be a sequence of str, got {value!r}")
-    out = list(value)
-    if not out or not all(isinstance(v, str) for v in out):
-        raise TypeError(f"{name} must be a non-empty sequence of str, got {value!r}")
-    return out
 
 
 def paper_limits(max_elongation_deg: float = 15.0) -> dict:
@@ -185,21 +131,6 @@ def activity_label(name: str) -> str:
     return files[name]["activity"] if name in files else name
 
 
-def short_conflicts(conflicts) -> str:
-    """Constraint names shortened by ``CONSTRAINT_SHORT``, joined by ``" + "``.
-
-    Parameters
-    ----------
-    conflicts : iterable of str
-        Constraint names, e.g. the ``conflicts`` of a :class:`~seadesign.design.InfeasibleDesignError`.
-    """
-    if isinstance(conflicts, str) or not hasattr(conflicts, "__iter__"):
-        raise TypeError(f"conflicts must be an iterable of constraint names, got {conflicts!r}")
-    names = list(conflicts)
-    if not all(isinstance(c, str) for c in names):
-        raise TypeError(f"conflicts must hold constraint names (str), got {names!r}")
-    return " + ".join(CONSTRAINT_SHORT.get(c, c) for c in names)
-
 
 def hour_temperature_c(traj: LoadTrajectory, actuator: ActuatorParams, spring, thermal: ThermalParams,
                        duration_s: float = 3600.0) -> float:
@@ -210,7 +141,8 @@ def hour_temperature_c(traj: LoadTrajectory, actuator: ActuatorParams, spring, t
     (minutes) are far longer than a gait cycle (about a second), so the
     temperature after an hour from the RMS current equals that from the
     cycle-by-cycle trace to well below 0.1 K (checked in ``tests/test_atlas.py``).
-    Returns ``inf`` on thermal runaway.
+    Returns ``inf`` on thermal runaway (:class:`~seadesign.thermal.ThermalRunawayError`),
+    the only meaning of ``inf`` here; a malformed argument raises, naming it.
 
     Parameters
     ----------
@@ -225,11 +157,13 @@ def hour_temperature_c(traj: LoadTrajectory, actuator: ActuatorParams, spring, t
     thermal : ThermalParams
         Thermal network of the winding (eq. 6).
     """
-    d = as_positive("duration_s", duration_s)
+    d = as_positive("duration_s", as_bounded("duration_s", duration_s))
+    _check_traj("traj", traj)
+    _check_records(actuator, thermal, need_thermal=True)
     i_rms = float(np.sqrt(np.mean(motor_current_a(traj, actuator, spring) ** 2)))
     try:
         res = winding_temperature_constant_current(i_rms, d, actuator, thermal, n_points=2)
-    except ValueError:
+    except ThermalRunawayError:
         return math.inf
     return float(res.winding_c[-1])
 
@@ -293,8 +227,15 @@ def design_cell(traj: LoadTrajectory, actuator: ActuatorParams, limits: dict, th
         row.update(feasible=False, conflicts=short_conflicts(exc.conflicts), **nan, active="")
         return row
     row.update(feasible=True, conflicts="", **_design_metrics(traj, actuator, d, thermal, duration_s))
-    row["saving_pct"] = 100.0 * (rigid - d.energy_convex_j) / abs(rigid)
+    row["saving_pct"] = _saving_pct(rigid - d.energy_convex_j, rigid)
     return row
+
+
+def _saving_pct(saving_j: float, reference_j: float) -> float:
+    """``saving_j`` in % of ``|reference_j|``; 0 % when both are 0 (a task that needs no energy saves none)."""
+    if reference_j == 0.0:
+        return 0.0 if saving_j == 0.0 else math.copysign(math.inf, saving_j)
+    return 100.0 * saving_j / abs(reference_j)
 
 
 def best_gear_ratio(traj, actuator: ActuatorParams, gear_ratios, limits: dict) -> dict:
@@ -434,7 +375,8 @@ def derivative_comparison(published: dict, spectral: dict, actuator: ActuatorPar
     -------
     DataFrame
         Per task: both optima [mrad/(N·m)] and energies [J], their relative
-        difference [%], the cycle gaps of position and torque [% of range]
+        difference [%] (0 when equal, e.g. both rigid for a constant torque; inf when
+        only the published optimum is 0), the cycle gaps of position and torque [% of range]
         (:func:`~seadesign.trajectories.cycle_gap`), the RMS difference of
         the torque rate between the two routes [% of the published RMS], the
         residue of the integrals eq. 9 drops because they vanish on a closed
@@ -454,8 +396,10 @@ def derivative_comparison(published: dict, spectral: dict, actuator: ActuatorPar
         dp, ds = design_spring(p, actuator), design_spring(s, actuator)
         ap, as_ = dp.spring.compliance_rad_per_nm, ds.spring.compliance_rad_per_nm
         gq, gt = cycle_gap(p.position_rad), cycle_gap(p.torque_nm)
-        rate_diff = float(np.sqrt(np.mean((s.torque_rate_nm_per_s - p.torque_rate_nm_per_s) ** 2))
-                          / np.sqrt(np.mean(p.torque_rate_nm_per_s ** 2)))
+        rate_rms_diff = float(np.sqrt(np.mean((s.torque_rate_nm_per_s - p.torque_rate_nm_per_s) ** 2)))
+        rate_rms = float(np.sqrt(np.mean(p.torque_rate_nm_per_s ** 2)))
+        # a constant torque has no rate on either route: 0 % apart, not 0/0
+        rate_diff = rate_rms_diff / rate_rms if rate_rms > 0 else (0.0 if rate_rms_diff == 0 else math.inf)
         residue = approximation_gap(p, actuator, dp.spring)["periodic_terms"]
         opened = [f"{what} {100 * g:.1f} %" for what, g in (("position", gq), ("torque", gt)) if g > tol]
         if opened:
@@ -465,174 +409,11 @@ def derivative_comparison(published: dict, spectral: dict, actuator: ActuatorPar
             reason = f"closed cycle: finite vs FFT derivatives (torque rate {100 * rate_diff:.0f} % RMS apart)"
         rows.append({"name": key[0], "joint": key[1], "activity": activity_label(key[0]),
                      "published_mrad_per_nm": 1e3 * ap, "spectral_mrad_per_nm": 1e3 * as_,
-                     "difference_pct": 100 * (as_ - ap) / ap if ap > 0 else math.nan,
+                     "difference_pct": 0.0 if as_ == ap else (100 * (as_ - ap) / ap if ap > 0 else math.inf),
                      "published_j": dp.energy_convex_j, "spectral_j": ds.energy_convex_j,
                      "position_gap_pct": 100 * gq, "torque_gap_pct": 100 * gt,
                      "torque_rate_rms_diff_pct": 100 * rate_diff, "periodic_residue_j": residue, "reason": reason})
     return pd.DataFrame(rows)
-
-
-def _pair_feasibility(alpha: float, traj: LoadTrajectory, actuator: ActuatorParams, limits: dict) -> str:
-    """"ok" if compliance ``alpha`` meets ``limits`` on ``traj``, else the violated constraints (short names)."""
-    try:
-        design_spring(traj, actuator, min_compliance_rad_per_nm=alpha * (1 - 1e-9),
-                      max_compliance_rad_per_nm=max(alpha * (1 + 1e-9), 1e-15), **limits)
-    except InfeasibleDesignError as exc:
-        return short_conflicts(c for c in exc.conflicts if c not in ("min_compliance_rad_per_nm",
-                                                                      "max_compliance_rad_per_nm")) or "violated"
-    return "ok"
-
-
-def activity_mix(loads: dict, weights: dict, actuator: ActuatorParams, limits: dict) -> dict:
-    """One linear spring for a weighted mix of activities, every activity's constraints enforced.
-
-    Parameters
-    ----------
-    loads : dict
-        ``{name: LoadTrajectory}`` (one joint).
-    weights : dict
-        ``{name: weight}`` (e.g. share of the day's cycles); same names as ``loads``.
-    actuator : ActuatorParams
-        At the gear ratio of the design.
-    limits : dict
-        Constraints.
-
-    Returns
-    -------
-    dict
-        ``design`` (the mix's :class:`~seadesign.design.SpringDesign`, or
-        None with ``conflicts`` when infeasible), ``costs``: one row per
-        activity with its own optimum's compliance and energy, the mix's
-        energy on it and the extra energy of the compromise [J per cycle]; ``cross``: whether each
-        single-activity optimum (rows) meets the constraints of each activity
-        (columns): "ok" or the violated limits.
-    """
-    _check_mapping("loads", loads)
-    if not isinstance(weights, dict):
-        raise TypeError(f"weights must be a dict {{activity: weight}}, got {weights!r:.80}")
-    _check_records(actuator)
-    _check_limits(limits)
-    names = list(loads)
-    if set(weights) != set(names):
-        raise ValueError(f"weights must name the same activities as loads: {sorted(names)}, got {sorted(weights)}")
-    w = {k: as_nonnegative(f"weights[{k!r}]", weights[k]) for k in names}
-    if sum(w.values()) <= 0:
-        raise ValueError("weights must not all be zero")
-    own = {}
-    for k in names:
-        try:
-            own[k] = design_spring(loads[k], actuator, **limits)
-        except InfeasibleDesignError as exc:
-            own[k] = exc
-    try:
-        mix = design_spring([Task(loads[k], w[k], name=k) for k in names], actuator, **limits)
-        conflicts = ""
-    except InfeasibleDesignError as exc:
-        mix, conflicts = None, short_conflicts(exc.conflicts)
-    rows = []
-    for k in names:
-        o = own[k]
-        row = {"activity": k, "weight": w[k]}
-        if isinstance(o, InfeasibleDesignError):
-            row.update(own_mrad_per_nm=math.nan, own_j=math.nan)
-        else:
-            row.update(own_mrad_per_nm=1e3 * o.spring.compliance_rad_per_nm, own_j=o.energy_convex_j)
-        if mix is not None:
-            e = energy_convex(loads[k], actuator, mix.spring)
-            row.update(mix_j=e, extra_j=e - row["own_j"])
-        rows.append(row)
-    cross = pd.DataFrame(index=[f"{k} only" for k in names], columns=names, dtype=object)
-    for k in names:
-        for j in names:
-            o = own[k]
-            cross.loc[f"{k} only", j] = ("infeasible alone" if isinstance(o, InfeasibleDesignError)
-                                         else _pair_feasibility(o.spring.compliance_rad_per_nm, loads[j], actuator, limits))
-    return {"design": mix, "conflicts": conflicts, "costs": pd.DataFrame(rows), "cross": cross}
-
-
-def variation_study(traj_per_kg: LoadTrajectory, actuator: ActuatorParams, limits: dict, body_mass_kg: float = 70.0,
-                    body_mass_range_kg=(50.0, 110.0), cadence_tolerance: float = 0.15, spring_tolerance: float = 0.10,
-                    motor_tolerance: float = 0.05, draws: int = 10000, seed: int = 0) -> dict:
-    """Robust against nominal design under body mass, cadence, spring and motor variation.
-
-    The nominal design is the optimum at ``body_mass_kg`` and nominal cadence.
-    The robust design (:func:`seadesign.tasks.robust_design`, expected energy)
-    meets every limit at every vertex of the box: body mass at both ends of
-    ``body_mass_range_kg``, the cycle time scaled by ``1 ± cadence_tolerance``,
-    compliance ``1 ± spring_tolerance``, :math:`k_t` and :math:`R_m`
-    ``1 ± motor_tolerance``. Both are then checked by
-    :func:`seadesign.tasks.monte_carlo` with the same box sampled uniformly
-    (its voltage check keeps Coulomb friction, which the convex voltage
-    constraint neglects).
-
-    Parameters
-    ----------
-    traj_per_kg : LoadTrajectory
-        The task for a body mass of 1 kg (torques in N·m/kg).
-    actuator : ActuatorParams
-        At the gear ratio of the design.
-    limits : dict
-        Constraints (:func:`paper_limits`).
-    body_mass_kg : float, default 70
-        Nominal body mass [kg].
-    body_mass_range_kg : (float, float), default (50, 110)
-        Range of body masses [kg].
-    cadence_tolerance, spring_tolerance, motor_tolerance : float
-        Relative half-widths (±).
-    draws, seed : int
-        Monte Carlo draws (1 … ``MAX_DRAWS``) and seed (≥ 0).
-
-    Returns
-    -------
-    dict
-        ``table`` (one row per design: compliance, nominal energy, Monte
-        Carlo violation rate overall and per limit [%], mean and 95th
-        percentile energy [J]), ``nominal`` and ``robust`` designs (``robust``
-        None with ``robust_conflicts`` when the box is infeasible), and the
-        Monte Carlo results ``mc_nominal``, ``mc_robust``.
-    """
-    _check_traj("traj_per_kg", traj_per_kg)
-    _check_records(actuator)
-    _check_limits(limits)
-    m = as_positive("body_mass_kg", body_mass_kg)
-    if not (isinstance(body_mass_range_kg, (tuple, list)) and len(body_mass_range_kg) == 2):
-        raise TypeError(f"body_mass_range_kg must be a (lightest, heaviest) pair [kg], got {body_mass_range_kg!r}")
-    lo, hi = (as_positive("body_mass_range_kg", v) for v in body_mass_range_kg)
-    if not lo < hi:
-        raise ValueError(f"body_mass_range_kg must be increasing, got {body_mass_range_kg!r}")
-    for name, tol in (("cadence_tolerance", cadence_tolerance), ("spring_tolerance", spring_tolerance),
-                      ("motor_tolerance", motor_tolerance)):
-        if not as_nonnegative(name, tol) < 1.0:
-            raise ValueError(f"{name} must be below 1 (a relative half-width), got {tol!r}")
-    if as_int("draws", draws, minimum=1) > MAX_DRAWS:
-        raise ValueError(f"draws={draws} is above MAX_DRAWS={MAX_DRAWS:g}")
-    as_int("seed", seed, minimum=0)
-    mid = 0.5 * (lo + hi)
-    centre = traj_per_kg.scaled(torque_scale=mid)
-    nominal_traj = traj_per_kg.scaled(torque_scale=m)
-    unc = dict(spring_tolerance=spring_tolerance, torque_scale_tolerance=(hi - lo) / (hi + lo),
-               speed_tolerance=cadence_tolerance, motor_tolerance=motor_tolerance)
-    nominal = design_spring(nominal_traj, actuator, **limits)
-    try:
-        robust, robust_conflicts = _tasks.robust_design(centre, actuator, "expected", **unc, **limits), ""
-    except InfeasibleDesignError as exc:
-        robust, robust_conflicts = None, short_conflicts(exc.conflicts)
-    mc_kw = dict(draws=draws, seed=seed, max_velocity_rad_per_s=actuator.max_velocity_rad_per_s,
-                 max_elongation_rad=limits.get("max_elongation_rad"), max_voltage_v=actuator.voltage_v, **unc)
-    rows, mcs = [], {}
-    for label, d in (("nominal", nominal), ("robust", robust)):
-        if d is None:
-            continue
-        mc = _tasks.monte_carlo(d.spring, centre, actuator, **mc_kw)
-        mcs[label] = mc
-        rows.append({"design": label, "compliance_mrad_per_nm": 1e3 * d.spring.compliance_rad_per_nm,
-                     "energy_nominal_j": energy_convex(nominal_traj, actuator, d.spring),
-                     "violation_pct": 100 * mc.violation_rate,
-                     **{f"{k}_violation_pct": 100 * float(v.mean()) for k, v in mc.violations.items()},
-                     "energy_mean_j": float(mc.energy_j.mean()),
-                     "energy_p95_j": float(np.percentile(mc.energy_j, 95))})
-    return {"table": pd.DataFrame(rows), "nominal": nominal, "robust": robust, "robust_conflicts": robust_conflicts,
-            "mc_nominal": mcs.get("nominal"), "mc_robust": mcs.get("robust"), "uncertainty": unc}
 
 
 def nonlinear_gain(traj: LoadTrajectory, actuator: ActuatorParams, limits: dict, segments: int = 12) -> dict:
@@ -649,12 +430,22 @@ def nonlinear_gain(traj: LoadTrajectory, actuator: ActuatorParams, limits: dict,
     Returns
     -------
     dict
-        ``linear`` and ``nonlinear`` designs, ``saving_j`` [J per cycle]
-        and ``saving_pct`` (of the linear optimum's magnitude).
+        ``linear`` and ``nonlinear`` designs (the same, linear, design for a task
+        with no load torque: no spring elongates), ``saving_j`` [J per cycle]
+        and ``saving_pct`` (of the linear optimum's magnitude; 0 when both energies are 0,
+        e.g. a zero-torque task).
     """
+    _check_traj("traj", traj)
+    _check_records(actuator)
+    _check_limits(limits)
     lin = design_spring(traj, actuator, **limits)
-    nl = design_spring(traj, actuator, segments=segments, **limits)
+    if not np.any(traj.torque_nm):
+        # no load torque: no spring elongates, every spring is the rigid one and saves 0 J
+        as_int("segments", segments, minimum=1)
+        nl = lin
+    else:
+        nl = design_spring(traj, actuator, segments=segments, **limits)
     saving = lin.energy_convex_j - nl.energy_convex_j
     return {"linear": lin, "nonlinear": nl, "saving_j": saving,
-            "saving_pct": 100 * saving / abs(lin.energy_convex_j)}
+            "saving_pct": _saving_pct(saving, lin.energy_convex_j)}
 

@@ -192,7 +192,8 @@ def eq9_per_sample(coef: EnergyCoefficients, alpha, coulomb: bool = True) -> np.
     coef : EnergyCoefficients
         Per-sample coefficients of eq. 9 (:func:`energy_coefficients`).
     alpha : float or array_like
-        Compliance [rad/(N·m)]: one value, one per sample ``(n,)``, or ``(n, k)`` for ``k`` designs at once.
+        Compliance [rad/(N·m)], non-negative (round-off down to -1e-15 accepted): one value, one per sample ``(n,)``, or ``(n, k)`` for ``k``
+        designs at once.
     coulomb : bool, default True
         Keep the Coulomb terms; ``False`` drops them (:math:`\\mu_t = 0`).
     """
@@ -200,6 +201,10 @@ def eq9_per_sample(coef: EnergyCoefficients, alpha, coulomb: bool = True) -> np.
         raise TypeError(f"coef must be an EnergyCoefficients, got {type(coef).__name__}")
     mu = 1.0 if as_bool("coulomb", coulomb) else 0.0
     alpha = _real("alpha", alpha)
+    # eqs. 7-9 model a spring: a negative compliance is not one. A solver's round-off below zero
+    # (1e-15 rad/(N·m) is a stiffness of 1e15 N·m/rad) is accepted.
+    if np.size(alpha) and float(np.min(alpha)) < -(1e-15 + 1e-12 * float(np.max(np.abs(alpha)))):
+        raise ValueError(f"alpha must be non-negative (a compliance [rad/(N·m)]), got min {float(np.min(alpha))!r}")
     n = coef.gamma1.size
     if np.ndim(alpha) >= 1 and np.shape(alpha)[0] not in (1, n):
         raise ValueError(f"alpha must be a compliance, one per sample ({n}), or (samples, designs); got shape "
@@ -418,7 +423,8 @@ def electrical_energy_per_cycle(time_s, current_a, voltage_v, frequency_hz) -> n
     Parameters
     ----------
     time_s, current_a, voltage_v : array_like
-        Uniformly sampled log [s], [A], [V].
+        Uniformly sampled log [s], [A], [V]; ``time_s`` strictly increasing, its steps
+        equal to 1e-4 of their mean (else ``ValueError`` naming ``time_s``).
     frequency_hz : float
         Load frequency [Hz]; cycle ``k`` is ``[t0 + k/f, t0 + (k+1)/f)``.
 
@@ -432,7 +438,14 @@ def electrical_energy_per_cycle(time_s, current_a, voltage_v, frequency_hz) -> n
     v = as_array("voltage_v", voltage_v, min_length=2)
     same_length(time_s=t, current_a=i, voltage_v=v)
     f = as_positive("frequency_hz", frequency_hz)
+    steps = np.diff(t)
+    if np.any(steps <= 0):  # unsorted times would give negative cycle energies
+        k = int(np.flatnonzero(steps <= 0)[0])
+        raise ValueError(f"time_s must be strictly increasing; time_s[{k}]={t[k]!r}, time_s[{k + 1}]={t[k + 1]!r}")
     dt = float((t[-1] - t[0]) / (t.size - 1))
+    if np.max(np.abs(steps - dt)) > 1e-4 * dt:  # the Euler rule with one dt needs uniform samples
+        k = int(np.argmax(np.abs(steps - dt)))
+        raise ValueError(f"time_s must be uniformly sampled; step {k} is {steps[k]!r} s, the mean step is {dt!r} s")
     cycle = np.floor((t - t[0]) * f + 1e-9).astype(int)
     if 1.0 / f < 2 * dt:
         raise ValueError(f"frequency_hz={f!r} gives cycles shorter than two samples (dt = {dt:.3g} s)")

@@ -578,13 +578,18 @@ def velocity_sign(dq, traj: LoadTrajectory, actuator: ActuatorParams) -> np.ndar
     Parameters
     ----------
     dq : array_like
-        Motor velocity [rad/s].
+        Motor velocity [rad/s], one per sample of ``traj`` (shape ``(n,)`` or ``(n, k)``).
     traj : LoadTrajectory
         Load trajectory: joint position, torque and their derivatives per sample (sets the threshold).
     actuator : ActuatorParams
         Motor and transmission parameters (Table I).
     """
-    return _sign(_real("dq", dq), standstill_threshold_rad_per_s(traj, actuator))
+    dq = _real("dq", dq)
+    _check(traj, actuator)
+    if np.ndim(dq) == 0 or np.shape(dq)[0] != traj.n_samples:
+        raise ValueError(f"dq must hold one motor velocity per sample of traj ({traj.n_samples}), got shape "
+                         f"{np.shape(dq)}")
+    return _sign(dq, standstill_threshold_rad_per_s(traj, actuator))
 
 
 def motor_torque_nm(traj: LoadTrajectory, actuator: ActuatorParams, spring, friction: bool = True) -> np.ndarray:

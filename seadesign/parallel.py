@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._checks import as_array, as_float
+from ._checks import as_array, as_bounded, as_float
 from .design import InfeasibleDesignError, Task, design_spring
 from .design.problem import as_tasks
 from .energy import energy_convex
@@ -104,7 +104,11 @@ def optimal_parallel_stiffness(traj, actuator: ActuatorParams, spring=0.0, *, we
     weights : sequence of float, optional
         Task weights.
     bounds_nm_per_rad : (float, float or None), default (0, None)
-        Search interval [N·m/rad]; an open upper end is found by doubling.
+        Search interval [N·m/rad]; an open upper end is found by doubling from a stiffness
+        scale (load torque plus reflected motor inertia over the largest angle) until eq. 9
+        increases, and the search then covers up to *twice* the last point (the minimiser of
+        a convex function may lie between the last two). A joint that never moves returns
+        the lower bound (every stiffness gives the same energy).
 
     Notes
     -----
@@ -114,9 +118,13 @@ def optimal_parallel_stiffness(traj, actuator: ActuatorParams, spring=0.0, *, we
     """
     from .design.exact import convex_scalar_min
 
+    if not isinstance(actuator, ActuatorParams):
+        raise TypeError(f"actuator must be an ActuatorParams, got {type(actuator).__name__}")
     tasks = as_tasks(traj, weights)
-    lo = as_float("bounds_nm_per_rad[0]", bounds_nm_per_rad[0])
-    hi = np.inf if bounds_nm_per_rad[1] is None else as_float("bounds_nm_per_rad[1]", bounds_nm_per_rad[1])
+    if not (isinstance(bounds_nm_per_rad, (tuple, list)) and len(bounds_nm_per_rad) == 2):
+        raise TypeError(f"bounds_nm_per_rad must be a (lower, upper or None) pair [N·m/rad], got {bounds_nm_per_rad!r}")
+    lo = as_bounded("bounds_nm_per_rad[0]", bounds_nm_per_rad[0])
+    hi = np.inf if bounds_nm_per_rad[1] is None else as_bounded("bounds_nm_per_rad[1]", bounds_nm_per_rad[1])
     if not hi > lo:
         raise ValueError(f"bounds_nm_per_rad must be increasing, got {bounds_nm_per_rad!r}")
 
@@ -124,10 +132,33 @@ def optimal_parallel_stiffness(traj, actuator: ActuatorParams, spring=0.0, *, we
         return sum(t.weight * energy_convex(series_path_trajectory(t.trajectory, k), t.actuator or actuator, spring)
                    for t in tasks)
 
-    # a stiffness scale: the one that carries the whole load at the largest angle
-    scale = max(float(np.max(np.abs(t.trajectory.torque_nm))) / max(float(np.max(np.abs(t.trajectory.position_rad))), 1e-9)
-                for t in tasks)
-    return float(convex_scalar_min(f, lo, hi, scale / 10.0))
+    f(lo)  # checks the spring (named) before any search
+    q_max = max(float(np.max(np.abs(t.trajectory.position_rad))) for t in tasks)
+    if q_max == 0.0:  # the joint never moves: k_p carries nothing and changes nothing; ties go to the smallest
+        return float(lo)
+    if not np.isfinite(hi):
+        # A stiffness scale: the one that carries the whole load at the largest angle, plus the one that
+        # cancels the reflected motor inertia I_m r^2 (a sinusoid's optimum is A_tau/A_q + I_m r^2 w^2;
+        # with zero load torque only the second term is left).
+        scale = 0.0
+        for t in tasks:
+            a = t.actuator or actuator
+            tr = t.trajectory
+            scale = max(scale, (float(np.max(np.abs(tr.torque_nm)))
+                                + a.inertia_kg_m2 * a.gear_ratio**2 * float(np.max(np.abs(tr.acceleration_rad_per_s2))))
+                        / q_max)
+        top = max(lo, 0.0) + max(scale, 1e-12)
+        for _ in range(400):
+            # convex: once f stops decreasing between top and 2 top, the minimiser is below 2 top
+            # (not below top: the minimum may lie between the two)
+            if f(2.0 * top) >= f(top):
+                break
+            top *= 2.0
+        else:
+            raise ValueError("eq. 9 keeps decreasing with the parallel stiffness: pass a finite "
+                             "bounds_nm_per_rad[1]")
+        hi = 2.0 * top
+    return float(convex_scalar_min(f, lo, hi, (hi - lo) / 10.0))
 
 
 @dataclass(frozen=True)

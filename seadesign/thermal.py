@@ -23,7 +23,7 @@ import numpy as np
 from ._checks import MAX_MAGNITUDE, as_array, as_bounded, as_float, as_int, as_nonnegative, as_positive, same_length
 from .parameters import ActuatorParams, ThermalParams
 
-__all__ = ["ThermalResult", "MODEL_CEILING_C", "ABSOLUTE_ZERO_C", "runaway_current_a", "winding_temperature", "winding_temperature_constant_current", "steady_state_temperature"]
+__all__ = ["ThermalResult", "ThermalRunawayError", "MODEL_CEILING_C", "ABSOLUTE_ZERO_C", "runaway_current_a", "winding_temperature", "winding_temperature_constant_current", "steady_state_temperature"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -56,6 +56,14 @@ class ThermalResult:
 MODEL_CEILING_C = 1000.0
 #: Absolute zero [°C]: no initial temperature may lie below it.
 ABSOLUTE_ZERO_C = -273.15
+
+
+class ThermalRunawayError(ValueError):
+    """Eq. 6 runs away: the winding passes ``MODEL_CEILING_C`` (or has no steady state).
+
+    A subclass of :class:`ValueError`, so that a caller that reports runaway as a value
+    (e.g. ``inf`` °C in a table) catches *only* this, never a malformed argument.
+    """
 
 
 def _check_records(actuator, thermal) -> None:
@@ -96,8 +104,8 @@ def runaway_current_a(actuator: ActuatorParams, thermal: ThermalParams) -> float
     return float(np.inf) if g == 0 else float(1.0 / np.sqrt(g))
 
 
-def _runaway_error(what: str, actuator, thermal) -> ValueError:
-    return ValueError(f"{what}: thermal runaway — the winding passes {MODEL_CEILING_C:g} °C, where eq. 6 no longer "
+def _runaway_error(what: str, actuator, thermal) -> ThermalRunawayError:
+    return ThermalRunawayError(f"{what}: thermal runaway — the winding passes {MODEL_CEILING_C:g} °C, where eq. 6 no longer "
                       f"models a motor (no steady state above {runaway_current_a(actuator, thermal):.4g} A)")
 
 
@@ -170,7 +178,9 @@ def winding_temperature(
     Raises
     ------
     ValueError
-        A malformed argument (named), or thermal runaway: the winding passes
+        A malformed argument (named).
+    ThermalRunawayError
+        Thermal runaway (a :class:`ValueError` subclass): the winding passes
         ``MODEL_CEILING_C`` (the message names the current, or
         ``initial_winding_c`` when it starts above the ceiling). Any horizon
         is exact: a stable network reaches its steady state.
@@ -190,7 +200,7 @@ def winding_temperature(
         if start[name] < ABSOLUTE_ZERO_C:
             raise ValueError(f"{name}={start[name]!r} °C is below absolute zero ({ABSOLUTE_ZERO_C} °C)")
         if start[name] > MODEL_CEILING_C:
-            raise ValueError(f"{name}={start[name]!r} °C starts above MODEL_CEILING_C={MODEL_CEILING_C:g} °C: thermal "
+            raise ThermalRunawayError(f"{name}={start[name]!r} °C starts above MODEL_CEILING_C={MODEL_CEILING_C:g} °C: thermal "
                              "runaway, where eq. 6 no longer models a motor")
     xw0, xh0 = start["initial_winding_c"] - ta, start["initial_housing_c"] - ta
     r0 = actuator.resistance_ohm
@@ -274,8 +284,8 @@ def steady_state_temperature(current_a: float, actuator: ActuatorParams, thermal
 
     .. math:: T_w - T_a = \\frac{i^2 R_{m@a}(R_{wh}+R_{ha})}{1 - \\alpha_{Cu} i^2 R_{m@a}(R_{wh}+R_{ha})}.
 
-    Raises ``ValueError`` when the denominator is not positive (no steady
-    state: thermal runaway).
+    Raises :class:`ThermalRunawayError` (a ``ValueError``) when the denominator is not
+    positive (no steady state: thermal runaway), ``ValueError`` naming a malformed argument.
     """
     i = as_nonnegative("current_a", as_bounded("current_a", current_a))
     _check_records(actuator, thermal)
@@ -283,7 +293,7 @@ def steady_state_temperature(current_a: float, actuator: ActuatorParams, thermal
     p0 = i**2 * actuator.resistance_ohm
     denominator = 1.0 - thermal.copper_coefficient_per_k * p0 * r_total
     if denominator <= 0:
-        raise ValueError(f"current_a={i!r} A has no thermal steady state: thermal runaway above "
+        raise ThermalRunawayError(f"current_a={i!r} A has no thermal steady state: thermal runaway above "
                          f"{runaway_current_a(actuator, thermal):.4g} A")
     rise_w = p0 * r_total / denominator
     if thermal.ambient_temperature_c + rise_w > MODEL_CEILING_C:

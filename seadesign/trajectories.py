@@ -244,7 +244,7 @@ class LoadTrajectory:
                 f"is followed by {self.time_s[i + 1]!r}"
             )
         dt = steps.mean()
-        if np.max(np.abs(steps - dt)) > 1e-4 * dt + 1e-12:
+        if np.max(np.abs(steps - dt)) > 1e-4 * dt:  # relative only: an absolute slack would pass any tiny steps
             i = int(np.argmax(np.abs(steps - dt)))
             raise ValueError(
                 f"time_s must be uniformly sampled; step {i} is {steps[i]!r} s, the mean step is {dt!r} s"

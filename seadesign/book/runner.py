@@ -38,17 +38,36 @@ __all__ = ["validate_parameters", "notebook_paths", "notebook_parameters", "reru
 NOTEBOOK_DIR = Path(__file__).resolve().parents[2] / "notebooks"
 
 
+#: Largest value of each integer parameter: what a notebook's kernel can run in a book build
+#: (a larger one passed validation before, started a kernel and ended in a papermill traceback).
+INTEGER_MAXIMUM = {
+    "segments": 1000,  # every gear ratio and motor of chapters 6 and 8 solves a design with this many
+    "stack_springs": 100,
+    "n_compliances": 100_000,  # one (samples x compliances) matrix of eq. 8
+    "monte_carlo_draws": 10**7,  # seadesign.tasks.MAX_DRAWS
+    "gear_ratio_points": 1000,  # one design per point (per motor in chapter 8)
+    "sweep_points": 1000,  # one simulated bench trial per point
+    "parallel_stiffness_points": 1000,  # one design per point
+    "seed": 2**63 - 1,
+}
+#: Largest magnitude of a real parameter (as seadesign._checks.MAX_MAGNITUDE).
+REAL_MAXIMUM = 1e100
+
+
 def _number(name, v, positive=False, nonneg=False, integer=False):
     if isinstance(v, bool) or not isinstance(v, numbers.Real):
         raise ValueError(f"parameter {name} must be a number, got {v!r}")
+    if not math.isfinite(v):  # before the whole-number test: int(nan) has no name in its message
+        raise ValueError(f"parameter {name} must be finite, got {v!r}")
     if integer and int(v) != v:
         raise ValueError(f"parameter {name} must be a whole number, got {v!r}")
-    if not math.isfinite(v):
-        raise ValueError(f"parameter {name} must be finite, got {v!r}")
     if positive and v <= 0:
         raise ValueError(f"parameter {name} must be positive, got {v!r}")
     if nonneg and v < 0:
         raise ValueError(f"parameter {name} must be non-negative, got {v!r}")
+    top = INTEGER_MAXIMUM.get(name.split("[")[0], REAL_MAXIMUM) if integer else REAL_MAXIMUM
+    if abs(v) > top:
+        raise ValueError(f"parameter {name} must be at most {top:g}, got {v!r}")
     return int(v) if integer else float(v)
 
 
