@@ -381,7 +381,9 @@ def solve_pairs(p: dict, tasks, *, limits=PAIR_LIMITS, max_elongation_rad=None, 
     wind = np.full(P, np.nan)
     with np.errstate(invalid="ignore", divide="ignore"):
         g = rms_mix[f] ** 2 * p["resistance_ohm"][f] * p["thermal_resistance_k_per_w"][f]
-        wind[f] = np.where(g * _COPPER < 1, ambient_temperature_c + g / (1 - _COPPER * g), np.inf)
+        # NaN without thermal data; inf past thermal runaway (no steady state)
+        wind[f] = np.where(np.isnan(g), np.nan, np.where(g * _COPPER < 1, ambient_temperature_c + g / (1 - _COPPER * g),
+                                                           np.inf))
     peak_v, peak_u = np.full(P, np.nan), np.full(P, np.nan)
     peak_v[f], peak_u[f] = pk_v, pk_u
     return {"feasible": feas, "reason": reason, "binding": binding, "compliance_rad_per_nm": comp, "energy_j": energy,

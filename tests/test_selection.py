@@ -1,0 +1,201 @@
+"""Co-selection over motor x gearbox pairs, held to a second implementation of eq. 9 and its limits on compliance grids."""
+
+import math
+
+import numpy as np
+import pytest
+
+from seadesign.catalogue import load_catalogue
+from seadesign.data import gait
+from seadesign.design import design_spring
+from seadesign.design.problem import Task
+from seadesign.selection import drive_actuator, drive_limits, pareto_mask, select_drives
+
+BODY_KG, BELT = 20.0, 5.44  # a light user and a belt stage: hundreds of feasible pairs, and every pruning stage used
+TASKS = [Task(gait("walk_Winter", "ankle", BODY_KG), 0.7, name="walk"),
+         Task(gait("stairAscent_Riener", "ankle", BODY_KG), 0.3, name="stairs")]
+STAGE = dict(output_ratio=BELT, output_efficiency=0.95)
+ELONG = 0.3
+
+
+@pytest.fixture(scope="module")
+def cat():
+    return load_catalogue()
+
+
+@pytest.fixture(scope="module")
+def sel(cat):
+    return select_drives(TASKS, cat, progress=False, top=6, max_elongation_rad=ELONG, coulomb_friction_nm=0.002,
+                         **STAGE)
+
+
+def _pair(cat, motor, gearbox, coulomb=0.002):
+    """The pair's constants read from the records directly (not through pair_arrays)."""
+    m, g = cat.motors[motor], cat.gearboxes[gearbox]
+    b = m.viscous_nm_s_per_rad if math.isfinite(m.viscous_nm_s_per_rad) else m.torque_constant_nm_per_a * \
+        m.no_load_current_a / m.no_load_speed_rad_per_s
+    mu = (m.coulomb_friction_nm if math.isfinite(m.coulomb_friction_nm) else 0.0) + coulomb
+    speed = m.max_speed_rad_per_s if math.isfinite(m.max_speed_rad_per_s) else m.no_load_speed_rad_per_s
+    return dict(r=g.ratio * BELT, eta=g.efficiency * 0.95, J=m.rotor_inertia_kg_m2 + g.input_inertia_kg_m2, b=b, mu=mu,
+                kt=m.torque_constant_nm_per_a, R=m.model_resistance_ohm, V=m.nominal_voltage_v, w=speed,
+                I=m.continuous_current_a)
+
+
+def _reference(p, alphas):
+    """Eq. 9 (weighted mean over the tasks) and feasibility on a grid of compliances, written from the paper.
+
+    Per sample, with q̇_m = r(q̇_l - α τ̇_l), q̈_m = r(q̈_l - α τ̈_l), τ_0 = J q̈_m + b q̇_m - τ_l/(rη) and
+    k_m² = k_t²/R: eq. 9's summand τ_0²/k_m² + μ²/k_m² + μ(1 + 2b/k_m²)|q̇_m| + b q̇_m² - τ_l q̇_l/η; limits
+    |q̇_m| <= ω_max, |R τ_0/k_t + k_t q̇_m| <= V, RMS(τ_0/k_t) <= I on each task, |α| max|τ_l| <= elongation.
+    """
+    a = np.asarray(alphas)[:, None]
+    km2 = p["kt"] ** 2 / p["R"]
+    energy, ok = np.zeros(a.shape[0]), np.ones(a.shape[0], dtype=bool)
+    for t in TASKS:
+        tr = t.trajectory
+        qd, qdd, tau = tr.velocity_rad_per_s, tr.acceleration_rad_per_s2, tr.torque_nm
+        td, tdd = tr.torque_rate_nm_per_s, tr.torque_accel_nm_per_s2
+        vm = p["r"] * (qd - a * td)
+        am = p["r"] * (qdd - a * tdd)
+        t0 = p["J"] * am + p["b"] * vm - tau / (p["r"] * p["eta"])
+        e = (t0 ** 2 / km2 + p["mu"] ** 2 / km2 + p["mu"] * (1 + 2 * p["b"] / km2) * np.abs(vm) + p["b"] * vm ** 2
+             - tau * qd / p["eta"])
+        energy += t.weight * tr.dt_s * e.sum(axis=1)
+        ok &= np.abs(vm).max(axis=1) <= p["w"] * (1 + 1e-9)
+        ok &= np.abs(p["R"] * t0 / p["kt"] + p["kt"] * vm).max(axis=1) <= p["V"] * (1 + 1e-9)
+        ok &= np.sqrt(np.mean((t0 / p["kt"]) ** 2, axis=1)) <= p["I"] * (1 + 1e-9)
+        ok &= np.abs(a[:, 0]) * np.abs(tau).max() <= ELONG * (1 + 1e-9)
+    return energy / sum(t.weight for t in TASKS), ok
+
+
+def test_counts_add_up(sel):
+    c = sel.counts
+    assert c["pairs_listed"] == 84789 and c["pairs_loaded"] == 83530 == c["pairs_searched"]
+    stages = ("no_efficiency", "gearbox continuous torque < RMS load torque",
+              "gearbox intermittent torque < peak load torque", "pruned_by_bounds", "infeasible_peak_limits", "feasible")
+    assert sum(c[s] for s in stages) == c["pairs_searched"]
+    assert c["pruned_by_bounds"] > 0 and c["infeasible_peak_limits"] > 0 and c["feasible"] > 100
+    t = sel.table
+    assert int(t["feasible"].sum()) == c["feasible"] and (t.loc[~t["feasible"], "reason"] != "").all()
+
+
+def test_feasible_optima_match_a_brute_force_grid(cat, sel):
+    feas = sel.table[sel.table["feasible"]]
+    rng = np.random.default_rng(0)
+    rows = list(feas.sort_values("energy_j").index[:2]) + list(rng.choice(feas.index, 4, replace=False))
+    for k in rows:
+        row = feas.loc[k]
+        p = _pair(cat, row["motor"], row["gearbox"])
+        x = row["compliance_rad_per_nm"]
+        e_x, ok_x = _reference(p, [x])
+        assert ok_x[0], (row["motor"], row["gearbox"])  # the reported design meets every limit
+        assert e_x[0] == pytest.approx(row["energy_j"], rel=1e-9)
+        # a coarse grid over [0, 3x] and a fine one within ±0.1 % of x (the optimum may sit on a bound)
+        grid = np.concatenate((np.linspace(0.0, 3.0 * x, 20001), x * (1.0 + np.linspace(-1e-3, 1e-3, 2001))))
+        e, ok = _reference(p, grid)
+        assert ok.any()
+        # the batch optimum is no worse than any feasible grid point, and the best grid point is close to it
+        assert row["energy_j"] <= e[ok].min() * (1 + 1e-9) + 1e-12
+        # the fine grid's step is 1e-6 x: the energy a step away differs by ~1e-6 x |dE/dα|, below 1e-6 relative
+        assert e[ok].min() <= row["energy_j"] + 1e-6 * abs(row["energy_j"])
+
+
+def test_pruned_pairs_have_no_feasible_grid_point(cat, sel):
+    t = sel.table
+    pruned = t[t["reason"].str.startswith("bound:") | (t["reason"].isin(["velocity", "voltage", "rms_current"]))
+               | t["reason"].str.contains(", ")]
+    pruned = pruned[~pruned["reason"].str.startswith("gearbox") & ~pruned["reason"].str.startswith("filter")]
+    assert len(pruned) > 50
+    rng = np.random.default_rng(1)
+    for k in rng.choice(pruned.index, 12, replace=False):
+        row = t.loc[k]
+        p = _pair(cat, row["motor"], row["gearbox"])
+        grid = np.concatenate(([0.0], np.geomspace(1e-6, ELONG / 5.0, 4000)))
+        _, ok = _reference(p, grid)
+        assert not ok.any(), (row["motor"], row["gearbox"], row["reason"])
+
+
+def test_gearbox_pruning_against_the_load_torque(cat, sel):
+    t = sel.table
+    rms = max(np.sqrt(np.mean(x.trajectory.torque_nm ** 2)) for x in TASKS)
+    cont = t[t["reason"] == "gearbox continuous torque < RMS load torque"]
+    assert len(cont) > 0
+    for g in cont["gearbox"].unique()[:50]:
+        assert cat.gearboxes[g].max_continuous_torque_nm * BELT * 0.95 < rms
+    kept = t[t["feasible"]]
+    for g in kept["gearbox"].unique():
+        assert cat.gearboxes[g].max_continuous_torque_nm * BELT * 0.95 >= rms
+
+
+def test_ranking_is_redesigned_by_design_spring(cat, sel):
+    r = sel.ranking
+    assert len(r) >= 6 and (r["compliance_gap"] < 1e-8).all()
+    w = r.iloc[0]
+    act = drive_actuator(cat, w["motor"], w["gearbox"], coulomb_friction_nm=0.002, **STAGE)
+    kw = drive_limits(cat, w["motor"], w["gearbox"], max_elongation_rad=ELONG)
+    d = design_spring(TASKS, act, **kw)
+    assert d.spring.compliance_rad_per_nm * 1e3 == pytest.approx(w["compliance_mrad_per_nm"], rel=1e-9)
+    assert d.energy_exact_j == pytest.approx(w["energy_eq8_j"], rel=1e-12)
+    feas = sel.table[sel.table["feasible"]]
+    best = feas.loc[feas["energy_j"].idxmin()]
+    assert (w["motor"], w["gearbox"]) == (best["motor"], best["gearbox"])
+    assert w["energy_eq9_j"] == pytest.approx(best["energy_j"], rel=1e-12)  # design_spring's eq. 9 vs the batch's
+    assert (r["peak_voltage_friction"] > 0).all()  # the limits with friction kept are reported
+
+
+def test_pareto_fronts_are_the_non_dominated_pairs(sel):
+    feas = sel.table[sel.table["feasible"]]
+    for front, col in ((sel.pareto_mass, "mass_kg"), (sel.pareto_inertia, "reflected_inertia_kg_m2")):
+        e, s = feas["energy_j"].to_numpy(), feas[col].to_numpy()
+        ref = [not np.any((e <= e[i]) & (s <= s[i]) & ((e < e[i]) | (s < s[i]))) for i in range(e.size)]
+        assert sorted(front.index) == sorted(feas.index[np.array(ref)])
+        assert front[col].is_monotonic_increasing and front["energy_j"].is_monotonic_decreasing
+
+
+def test_best_per_motor(sel):
+    feas = sel.table[sel.table["feasible"]]
+    best = sel.best_per_motor
+    assert len(best) == feas["motor"].nunique()
+    assert (best.set_index("motor")["energy_j"] == feas.groupby("motor")["energy_j"].min().loc[best["motor"]].values).all()
+
+
+def test_filters(cat):
+    s = select_drives(TASKS, cat, progress=False, top=0, max_mass_kg=0.5, manufacturers=["Faulhaber"],
+                      voltage_range_v=(12, 24), motor_types=["BLDC"], **STAGE)
+    t = s.table
+    assert (t.loc[t["feasible"], "mass_kg"] <= 0.5).all() and (t.loc[t["feasible"], "manufacturer"] == "Faulhaber").all()
+    assert s.counts["filter: manufacturer"] == sum(1 for m, _ in cat.pairs if m.startswith("MM_"))  # every maxon pair
+    assert all(t["reason"][~t["feasible"]] != "")
+
+
+def test_thermal_limit_from_the_steady_winding_temperature(cat):
+    s = select_drives(TASKS, cat, progress=False, top=2, max_winding_temperature_c=60.0, **STAGE)
+    f = s.table[s.table["feasible"]]
+    assert len(f) > 0
+    for _, row in f.head(30).iterrows():
+        m = cat.motors[row["motor"]]
+        g = row["rms_current_a"] ** 2 * m.model_resistance_ohm * m.thermal_resistance_k_per_w
+        assert 25.0 + g / (1 - 0.00393 * g) == pytest.approx(row["winding_steady_c"], rel=1e-12)
+    # every activity's own RMS current meets the limit, hence so does the mix; NaN exactly without thermal data
+    thermal = np.array([cat.motors[k].thermal_convention != "none" for k in f["motor"]])
+    assert thermal.any() and (~thermal).any()
+    assert (f["winding_steady_c"][thermal] <= 60.0 * (1 + 1e-9)).all()
+    assert f["winding_steady_c"][~thermal].isna().all()
+
+
+def test_bad_arguments_are_named(cat):
+    with pytest.raises(TypeError, match="^tasks must"):
+        select_drives(None, cat, progress=False)
+    with pytest.raises(ValueError, match="limits"):
+        select_drives(TASKS, cat, limits=["speed"], progress=False)
+    with pytest.raises(ValueError, match="output_efficiency"):
+        select_drives(TASKS, cat, output_efficiency=1.5, progress=False)
+    with pytest.raises(ValueError, match="ambient_temperature_c"):
+        select_drives(TASKS, cat, ambient_temperature_c=float("nan"), progress=False)
+    with pytest.raises(ValueError, match="max_winding_temperature_c"):
+        select_drives(TASKS, cat, max_winding_temperature_c=10.0, progress=False)
+
+
+def test_pareto_mask_ties_and_nan():
+    assert list(pareto_mask([1, 2, 3, 2, 1], [3, 2, 1, 3, 3])) == [True, True, True, False, True]
+    assert list(pareto_mask([1, np.nan], [1, 0])) == [True, False]
