@@ -167,17 +167,28 @@ def _quadratic_interval(A, B, C):
 
 
 def _peak_interval(o, s, bound):
-    """α-interval where ``|o_i + α s_i| <= bound`` for every sample (rows of pairs): (lo, hi) per row."""
+    r"""α-interval where ``|o_i + α s_i| <= bound`` for every sample (rows of pairs): (lo, hi) per row.
+
+    Per sample the interval is :math:`-o_i/s_i \pm B/|s_i|`; a sample with :math:`s_i = 0` does not depend on
+    the compliance and either meets the bound or empties the row's interval.
+    """
     with np.errstate(divide="ignore", invalid="ignore"):
-        inv = 1.0 / np.abs(s)
-        c = -o / s
-        half = bound[:, None] * inv
-        lo = np.max(np.where(s != 0, c - half, -np.inf), axis=1)
-        hi = np.min(np.where(s != 0, c + half, np.inf), axis=1)
+        inv = 1.0 / s
+        c = o * inv
+        np.negative(c, out=c)
+        h = np.abs(inv, out=inv)
+        h *= bound[:, None]
+        lo = np.subtract(c, h).max(axis=1)
+        c += h
+        hi = c.min(axis=1)
     still = s == 0
-    if still.any():
-        bad = (still & (np.abs(o) > bound[:, None] * (1 + 1e-12))).any(axis=1)
-        lo, hi = np.where(bad, np.inf, lo), np.where(bad, -np.inf, hi)
+    rows = np.flatnonzero(still.any(axis=1))
+    for k in rows:  # rare: recompute the rows with compliance-free samples
+        m = ~still[k]
+        bad = np.abs(o[k, still[k]]).max() > bound[k] * (1 + 1e-12)
+        lo_k = np.max(-o[k, m] / s[k, m] - bound[k] / np.abs(s[k, m]), initial=-np.inf)
+        hi_k = np.min(-o[k, m] / s[k, m] + bound[k] / np.abs(s[k, m]), initial=np.inf)
+        lo[k], hi[k] = (np.inf, -np.inf) if bad else (lo_k, hi_k)
     return lo, hi
 
 
@@ -294,9 +305,11 @@ def solve_pairs(p: dict, tasks, *, limits=PAIR_LIMITS, max_elongation_rad=None, 
         for t in T:
             res = {}
             if "velocity" in lim:
-                B = p["max_speed_rad_per_s"][ix] / r[ix]  # |q̇_l - α τ̇_l| <= ω_max/r
-                lo = np.max(t.z[None, :] - B[:, None] * t.u[None, :], axis=1, initial=-np.inf)
-                hi = np.min(t.z[None, :] + B[:, None] * t.u[None, :], axis=1, initial=np.inf)
+                B = p["max_speed_rad_per_s"][ix] / r[ix]  # |q̇_l - α τ̇_l| <= ω_max/r: z_i ± B/|τ̇_l,i|
+                h = np.multiply.outer(B, t.u)
+                lo = np.max(np.subtract(t.z, h), axis=1, initial=-np.inf)
+                h += t.z
+                hi = np.min(h, axis=1, initial=np.inf)
                 bad = t.still_qd > B * (1 + 1e-12)
                 res[1] = (np.where(bad, np.inf, lo), np.where(bad, -np.inf, hi))
             if "voltage" in lim:

@@ -181,7 +181,9 @@ class DriveSelection:
         The lowest-energy feasible pair of each motor.
     ranking : pandas.DataFrame
         The top candidates re-designed one by one with :func:`~seadesign.design.design_spring` (same limits),
-        with eq. 9 and eq. 8 (friction kept) energies and the limits with Coulomb friction kept.
+        with eq. 9 and eq. 8 (friction kept) energies and the limits with Coulomb friction kept; and, where
+        ``design_spring`` offers ``model="true"``, the exact eq. 8 design of each (``true_*`` columns: its
+        compliance, energy and binding limits, or the limits that friction makes infeasible).
     pareto_mass, pareto_inertia : pandas.DataFrame
         The feasible pairs on the fronts of energy against actuator mass and against reflected inertia.
     counts : dict
@@ -356,9 +358,12 @@ def _verify(cat, table, rows, tasks, limits, max_elongation_rad, model_kw, irms_
     """Each candidate designed again with design_spring (same limits): compliances agree, eq. 8 and friction kept."""
     import pandas as pd
 
-    from .design import design_spring
+    import inspect
+
+    from .design import InfeasibleDesignError, SolverError, design_spring
     from .model import motor_current_a, motor_torque_nm, motor_velocity_rad_per_s
 
+    true_model = "model" in inspect.signature(design_spring).parameters
     out = []
     for k in rows:
         row = table.loc[k]
@@ -393,6 +398,19 @@ def _verify(cat, table, rows, tasks, limits, max_elongation_rad, model_kw, irms_
         if direction_dependent:
             dd = design_spring(tasks, act.with_gear_efficiency(float(row["efficiency"]), True), **kw)
             entry["energy_eq8_direction_dependent_j"] = dd.energy_exact_j / wsum
+        if true_model:  # the exact eq. 8 design (friction and the gear's direction kept in the limits too)
+            act_t = act.with_gear_efficiency(float(row["efficiency"]), True) if direction_dependent else act
+            try:
+                dt_ = design_spring(tasks, act_t, model="true", **kw)
+                entry.update(true_compliance_mrad_per_nm=1e3 * dt_.spring.compliance_rad_per_nm,
+                             true_energy_eq8_j=dt_.energy_exact_j / wsum,
+                             true_binding=", ".join(dt_.active_constraints) or "none")
+            except InfeasibleDesignError as exc:
+                entry.update(true_compliance_mrad_per_nm=math.nan, true_energy_eq8_j=math.nan,
+                             true_binding="infeasible with friction: " + ", ".join(exc.conflicts))
+            except SolverError as exc:  # the true-model solver refused its own answer: shown, not hidden
+                entry.update(true_compliance_mrad_per_nm=math.nan, true_energy_eq8_j=math.nan,
+                             true_binding=f"true-model solver error: {str(exc)[:120]}")
         out.append(entry)
     rank = pd.DataFrame(out)
     return rank.sort_values("energy_eq9_j").reset_index(drop=True) if not rank.empty else rank
