@@ -152,6 +152,7 @@ def design_spring(
     aggregate: str = "sum",
     method: str = "auto",
     solver: str | None = None,
+    model: str = "convex",
 ) -> SpringDesign:
     """Globally optimal series spring for one or several load trajectories.
 
@@ -162,6 +163,7 @@ def design_spring(
         design_spring(traj, actuator, segments=20)             # nonlinear spring (eq. 10)
         design_spring([walk, stairs], actuator, weights=[0.8, 0.2], max_velocity_rad_per_s=True)
         design_spring(traj, actuator, {"energy": 1.0, "rms_velocity": 1e-3})
+        design_spring(traj, actuator, model="true", max_voltage_v=True)  # eq. 8, limits with friction kept
 
     Parameters
     ----------
@@ -244,6 +246,15 @@ def design_spring(
         (:mod:`~seadesign.design.qp`), everything else goes through the CVXPY program with
         ``"CLARABEL"`` (an interior-point solver accurate to ~1e-8); naming a solver, e.g.
         ``"CLARABEL"``, always takes the CVXPY program.
+    model : {"convex", "true"}, default "convex"
+        ``"convex"``: the paper's method, eq. 9 and the limits with Coulomb friction neglected
+        (a convex program). ``"true"``: what the user pays, eq. 8 with the Coulomb sign kept
+        and every limit with friction kept (eq. 1's Coulomb term, the direction-dependent gear
+        exactly), minimised exactly for a linear spring by
+        :mod:`~seadesign.design.true_model` (peak velocity, RMS velocity, elongation, torque,
+        peak and RMS current, voltage without inductance; several tasks, weights and
+        tolerances; ``objective="energy"``). Either way the result reports both energies and
+        every limit with friction kept (:attr:`SpringDesign.limits_with_friction`).
 
     Returns
     -------
@@ -291,6 +302,12 @@ def design_spring(
                              max_voltage_v=max_voltage_v, max_power_w=max_power_w, power_bound_beta=power_bound_beta,
                              max_current_a=max_current_a, max_rms_current_a=max_rms_current_a,
                              winding_inductance_h=winding_inductance_h)
+    if model not in ("convex", "true"):
+        raise ValueError(f"model must be 'convex' (eq. 9, the paper's stand-in) or 'true' (eq. 8, limits with "
+                         f"friction kept), got {model!r}")
+    if model == "true":
+        return _design_true(tasks, actuator, obj, cons, segments, breakpoints, scales, aggregate, lower, upper,
+                            method, solver)
     if (segments == 1 and breakpoints is None and method != "cvxpy" and len(tasks) == 1 and scales == [1.0]
             and obj.energy_only):
         t0 = time.perf_counter()
@@ -301,7 +318,8 @@ def design_spring(
             elapsed = time.perf_counter() - t0
             _check_returned(table, x, x, lower, upper, "exact")
             return SpringDesign(LinearSpring._trusted(x), obj.labels, task.weight * value, table, "exact",
-                                "piecewise-quadratic", "optimal", elapsed, tasks, actuator, not flat)
+                                "piecewise-quadratic", "optimal", elapsed, tasks, actuator, not flat,
+                                constraint_list=cons, scales=scales)
     if (segments > 1 and method != "cvxpy" and len(tasks) == 1 and scales == [1.0] and aggregate == "sum"
             and obj.energy_only):
         t0 = time.perf_counter()
@@ -313,7 +331,7 @@ def design_spring(
             _check_returned(table, float(np.min(alpha)), float(np.max(alpha)), lower, upper, "exact")
             return SpringDesign(PiecewiseLinearSpring._trusted(breakpoints, alpha), obj.labels, task.weight * value,
                                 table, "exact", "separable", "optimal", elapsed, tasks, actuator,
-                                False if flat else None)
+                                False if flat else None, constraint_list=cons, scales=scales)
     problem = DesignProblem(tasks, actuator, segments, breakpoints, scales, aggregate)
 
     t0 = time.perf_counter()
@@ -348,7 +366,41 @@ def design_spring(
         unique = True
     else:
         unique = None
-    return SpringDesign(spring, obj.labels, value, table, mname, solver_used, status, elapsed, tasks, actuator, unique)
+    return SpringDesign(spring, obj.labels, value, table, mname, solver_used, status, elapsed, tasks, actuator, unique,
+                        constraint_list=cons, scales=scales)
+
+
+def _design_true(tasks, actuator, obj, cons, segments, breakpoints, scales, aggregate, lower, upper, method, solver):
+    """``design_spring(..., model="true")``: the exact eq. 8 design of :mod:`~seadesign.design.true_model`."""
+    from . import true_model
+
+    if segments != 1 or breakpoints is not None:
+        raise ValueError(f"model='true' designs linear springs (segments=1); got segments={segments}: a nonlinear "
+                         "spring is designed on the paper's stand-in (model='convex') and reported by eq. 8")
+    if aggregate != "sum":
+        raise ValueError(f"model='true' takes aggregate='sum', got aggregate={aggregate!r}")
+    if method == "cvxpy" or solver is not None:
+        raise ValueError("model='true' is not a convex program: method='cvxpy' and solver do not apply to it")
+    reason = true_model.covers(obj, cons)
+    if reason is not None:
+        raise ValueError(reason)
+    t0 = time.perf_counter()
+    problem = DesignProblem(tasks, actuator, 1, None, scales, "sum")
+    x, value = true_model.solve(problem, cons, lower, upper)
+    elapsed = time.perf_counter() - t0
+    table = true_model.limits_with_friction(tasks, actuator, cons, float(x), scales)  # the kernels, not the solver's sums
+    _check_returned(table, x, x, lower, upper, "exact (true model)")
+    spring = LinearSpring._trusted(float(x))
+    design = SpringDesign(spring, obj.labels, value, table, "exact", "piecewise-quadratic (eq. 8)", "optimal", elapsed,
+                          tasks, actuator, None if problem.flat else True, constraint_list=cons, scales=scales,
+                          model="true")
+    kernel = sum(sc.weight * design.energy_at_scale(sc) for sc in problem.scenarios)
+    scale = sum(sc.weight * design.energy_magnitude_at_scale(sc) for sc in problem.scenarios)
+    if not abs(kernel - value) <= 1e-9 * scale + 1e-300:
+        raise SolverError(f"the true-model solver's energy {value!r} J differs from eq. 8 evaluated by the model "
+                          f"{kernel!r} J", "inconsistent")
+    design.objective_value = float(kernel)
+    return design
 
 
 def _check_returned(table, alpha_min, alpha_max, lower, upper, mname):

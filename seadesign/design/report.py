@@ -14,8 +14,8 @@ from functools import cached_property
 
 import numpy as np
 
-from ..energy import _eq8, energy_convex
-from ..model import _eq5, _motor_state, _power, elongation_rad
+from ..energy import _eq8, energy_convex, energy_exact
+from ..model import _eq5, _motor_state, _power, electrical_power_w, elongation_rad
 from ..springs import LinearSpring
 
 __all__ = ["SpringDesign", "FEASIBILITY_RTOL", "constraint_table", "violations"]
@@ -97,7 +97,8 @@ class SpringDesign:
     """
 
     def __init__(self, spring, objective: dict, objective_value: float, constraints: dict, method: str, solver: str,
-                 status: str, solve_time_s: float, tasks, actuator, optimum_unique=None):
+                 status: str, solve_time_s: float, tasks, actuator, optimum_unique=None, *, constraint_list=(),
+                 scales=(1.0,), model: str = "convex"):
         self.spring = spring
         self.objective = objective
         self.objective_value = float(objective_value)
@@ -107,6 +108,48 @@ class SpringDesign:
         self.solve_time_s = solve_time_s
         self.optimum_unique = optimum_unique
         self._tasks, self._actuator = tasks, actuator
+        self._constraint_list, self._scales, self.model = tuple(constraint_list), tuple(scales), model
+
+    @cached_property
+    def limits_with_friction(self) -> dict:
+        """``name -> (value, bound)`` of every limit imposed, evaluated with Coulomb friction kept (eq. 1's sign).
+
+        For ``model="true"`` these are :attr:`constraints`; for the paper's stand-in
+        (``model="convex"``) the limits were met with friction *neglected*, and this says what
+        the hardware sees. Worst task and tolerance scale.
+        """
+        from .true_model import limits_with_friction
+
+        if self.model == "true":
+            return dict(self.constraints)
+        return limits_with_friction(self._tasks, self._actuator, self._constraint_list, self.spring, self._scales,
+                                    fallback=self.constraints)
+
+    @property
+    def feasible_with_friction(self) -> bool:
+        """Whether every limit holds with friction kept (to ``FEASIBILITY_RTOL``): what the hardware must survive."""
+        return all(v <= b * (1 + FEASIBILITY_RTOL) for v, b in self.limits_with_friction.values())
+
+    def energy_at_scale(self, sc) -> float:
+        """Eq. 8 of one scenario's task at its tolerance scale of this design [J] (by the model's kernels).
+
+        Parameters
+        ----------
+        sc : Scenario
+            A task at a tolerance scale (:class:`~seadesign.design.problem.Scenario`).
+        """
+        return energy_exact(sc.traj, sc.actuator, _scaled(self.spring, sc.scale))
+
+    def energy_magnitude_at_scale(self, sc) -> float:
+        """``Δt Σ|i v|`` of one scenario at this design [J]: the size against which eq. 8's rounding is judged.
+
+        Parameters
+        ----------
+        sc : Scenario
+            A task at a tolerance scale (:class:`~seadesign.design.problem.Scenario`).
+        """
+        p = electrical_power_w(sc.traj, sc.actuator, _scaled(self.spring, sc.scale), friction=True)
+        return float(sc.traj.dt_s * np.sum(np.abs(p)))
 
     def __repr__(self) -> str:
         return f"SpringDesign({self.summary()})"
@@ -159,7 +202,13 @@ class SpringDesign:
     peak_power_w = property(lambda self: self._max("peak_power_w"), doc="Largest i·v with friction [W].")
 
     def spec(self, **options):
-        """The design's spec sheet (:func:`seadesign.spec.spec_sheet`): dict, JSON, CSV, Markdown and a figure."""
+        """The design's spec sheet (:func:`seadesign.spec.spec_sheet`): dict, JSON, CSV, Markdown and a figure.
+
+        Parameters
+        ----------
+        **options
+            Passed to :func:`seadesign.spec.spec_sheet`.
+        """
         from ..spec import spec_sheet
 
         return spec_sheet(self, **options)
@@ -173,9 +222,29 @@ class SpringDesign:
         if self.optimum_unique is False:
             what += " (objective flat in compliance: not unique, smallest feasible compliance returned)"
         act = ", ".join(self.active_constraints) or "none"
+        if self.model == "true":
+            what += "; designed against eq. 8 with every limit with friction kept"
+        elif self._constraint_list and not self.feasible_with_friction:
+            broken = [f"{k} {v:.4g} > {b:.4g}" for k, (v, b) in self.limits_with_friction.items()
+                      if not v <= b * (1 + FEASIBILITY_RTOL)]
+            what += "; BREAKS with friction kept: " + ", ".join(broken)
         return (
             f"{what}; energy {self.energy_convex_j:.4g} J (eq. 9), {self.energy_exact_j:.4g} J (eq. 8); "
             f"peak velocity {self.peak_velocity_rad_per_s:.4g} rad/s; peak elongation "
             f"{math.degrees(self.peak_elongation_rad):.3g} deg; active constraints: {act}; "
             f"{self.method}/{self.solver} {self.status} in {1e3 * self.solve_time_s:.3g} ms"
         )
+
+
+def _scaled(spring, scale: float):
+    """The spring whose every compliance is ``scale`` times this one's (a tolerance scenario)."""
+    if scale == 1.0:
+        return spring
+    if isinstance(spring, (int, float)):
+        return scale * spring
+    if isinstance(spring, LinearSpring):
+        return LinearSpring(scale * spring.compliance_rad_per_nm)
+    from ..springs import PiecewiseLinearSpring
+
+    return PiecewiseLinearSpring(spring.breakpoints_nm, scale * spring.compliances_rad_per_nm)
+

@@ -1,0 +1,225 @@
+r"""One-dimensional kernels of the exact designs: unions of intervals and piecewise quadratics on them.
+
+A linear spring has one design variable, the compliance :math:`\alpha`. Whatever the
+model, a design reduces to two objects on the real line:
+
+* a **feasible set**, the points that every per-sample limit allows. Each sample allows a
+  union of closed intervals; the set every sample allows is the complement of the union of
+  what each forbids (:func:`feasible_set`), found with one sort;
+* an **objective** that is a quadratic on each *piece* between sorted breakpoints, with
+  its own value *at* each breakpoint (eq. 8 with the Coulomb sign kept is such a function:
+  at a breakpoint some motor velocity is zero and its sign is 0, neither side's).
+
+:func:`minimize_pieces` returns the global minimiser of such a function on such a set,
+exactly (up to rounding): on every elementary open interval it clips the vertex of that
+piece's quadratic into the interval (and into any per-piece sublevel set, e.g. an RMS
+limit, which is one interval per piece for a convex quadratic), and it evaluates every
+elementary end point with its own value. Everything is vectorised: O(N log N) for N
+breakpoints and interval ends.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["abs_affine_interval", "feasible_set", "in_set", "quadratic_sublevel", "minimize_pieces"]
+
+
+def abs_affine_interval(offset, slope, bound):
+    r"""The closed interval :math:`\{\alpha : |o + s\alpha| \le B\}` per sample, ``(lo, hi)`` arrays.
+
+    Parameters
+    ----------
+    offset, slope : ndarray
+        :math:`o_i, s_i` of the affine quantity (same shape).
+    bound : float
+        :math:`B \ge 0` [unit of the quantity].
+
+    Returns
+    -------
+    lo, hi : ndarray
+        The interval's ends; ``(-inf, inf)`` where ``s = 0`` and ``|o| <= B``, and an empty
+        interval ``(inf, -inf)`` where ``s = 0`` and ``|o| > B``.
+    """
+    o, s = np.asarray(offset, dtype=float), np.asarray(slope, dtype=float)
+    moving = s != 0
+    safe = np.where(moving, s, 1.0)
+    a, b = (-bound - o) / safe, (bound - o) / safe
+    lo = np.where(moving, np.minimum(a, b), np.where(np.abs(o) <= bound, -np.inf, np.inf))
+    hi = np.where(moving, np.maximum(a, b), np.where(np.abs(o) <= bound, np.inf, -np.inf))
+    return lo, hi
+
+
+def feasible_set(forbidden_lo, forbidden_hi, lower: float, upper: float):
+    """The closed intervals of ``[lower, upper]`` outside every open interval ``(forbidden_lo, forbidden_hi)``.
+
+    Parameters
+    ----------
+    forbidden_lo, forbidden_hi : ndarray
+        Open intervals that some sample forbids (empty ones, ``lo >= hi``, are ignored).
+    lower, upper : float
+        The compliance bounds [rad/(N·m)] (``upper`` may be inf).
+
+    Returns
+    -------
+    lo, hi : ndarray
+        Disjoint, sorted closed intervals (a single point where ``lo == hi``); empty arrays if
+        nothing is feasible.
+    """
+    fl, fh = np.ravel(forbidden_lo), np.ravel(forbidden_hi)
+    keep = fl < fh
+    fl, fh = fl[keep], fh[keep]
+    order = np.argsort(fl, kind="stable")
+    fl, fh = fl[order], fh[order]
+    reach = np.maximum.accumulate(fh) if fh.size else fh
+    gap_lo = np.concatenate(([-np.inf], reach))  # a gap starts where every earlier interval has ended
+    gap_hi = np.concatenate((fl, [np.inf]))
+    ok = gap_hi >= gap_lo
+    lo, hi = np.maximum(gap_lo[ok], lower), np.minimum(gap_hi[ok], upper)
+    ok = (hi >= lo) & (lo < np.inf) & (hi > -np.inf)
+    return lo[ok], hi[ok]
+
+
+def in_set(x, set_lo, set_hi) -> np.ndarray:
+    """Whether each ``x`` lies in the sorted disjoint closed intervals ``[set_lo, set_hi]``.
+
+    Parameters
+    ----------
+    x : ndarray
+        Points.
+    set_lo, set_hi : ndarray
+        From :func:`feasible_set`.
+    """
+    j = np.searchsorted(set_lo, x, side="right") - 1
+    ok = j >= 0
+    jj = np.where(ok, j, 0)
+    return ok & (x <= set_hi[jj]) if set_hi.size else np.zeros(np.shape(x), dtype=bool)
+
+
+def quadratic_sublevel(c2, c1, c0, level):
+    r"""The interval :math:`\{\alpha : c_2\alpha^2 + c_1\alpha + c_0 \le L\}` for convex quadratics (``c2 >= 0``).
+
+    Parameters
+    ----------
+    c2, c1, c0 : ndarray
+        Coefficients, one quadratic per entry (``c2 >= 0``).
+    level : float or ndarray
+        :math:`L`.
+
+    Returns
+    -------
+    lo, hi : ndarray
+        The ends; ``(inf, -inf)`` where the set is empty.
+    """
+    c2, c1, c0 = (np.asarray(c, dtype=float) for c in (c2, c1, c0))
+    c0 = c0 - level
+    quad = c2 > 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        disc = c1 * c1 - 4.0 * c2 * c0
+        root = np.sqrt(np.maximum(disc, 0.0))
+        # the two roots without cancellation: q = -(c1 + sign(c1)·√disc)/2, roots q/c2 and c0/q
+        q = -0.5 * (c1 + np.where(c1 >= 0, root, -root))
+        r1 = np.where(q != 0, c0 / np.where(q != 0, q, 1.0), 0.0)
+        r2 = q / np.where(quad, c2, 1.0)
+        qlo, qhi = np.minimum(r1, r2), np.maximum(r1, r2)
+        qlo, qhi = np.where(disc >= 0, qlo, np.inf), np.where(disc >= 0, qhi, -np.inf)
+        # linear (c2 = 0): c1 α + c0 <= 0
+        lin_lo = np.where(c1 < 0, -c0 / np.where(c1 != 0, c1, 1.0), np.where((c1 == 0) & (c0 > 0), np.inf, -np.inf))
+        lin_hi = np.where(c1 > 0, -c0 / np.where(c1 != 0, c1, 1.0), np.where((c1 == 0) & (c0 > 0), -np.inf, np.inf))
+    return np.where(quad, qlo, lin_lo), np.where(quad, qhi, lin_hi)
+
+
+def minimize_pieces(breaks, state_of_point, a2, a1, a0, set_lo, set_hi, sublevels=()):
+    r"""Global minimiser of a piecewise quadratic on a union of closed intervals.
+
+    The function is :math:`a_2\alpha^2 + a_{1,k}\alpha + a_{0,k}` with state ``k`` on the open
+    interval between the ``(k-1)``-th and ``k``-th sorted breakpoints (state 0 below the first),
+    and state ``state_of_point[j]`` *at* the distinct breakpoint ``j``.
+
+    Parameters
+    ----------
+    breaks : ndarray, shape (N,)
+        Sorted breakpoints, repeats allowed (one per event).
+    state_of_point : callable
+        ``points -> states``: the state at each point (a breakpoint's own state at a breakpoint).
+    a2 : float
+        The quadratic coefficient, the same in every state.
+    a1, a0 : ndarray, shape (N + 1,)
+        The other coefficients of each state.
+    set_lo, set_hi : ndarray
+        The feasible set (:func:`feasible_set`), inside the compliance bounds.
+    sublevels : sequence of (c2, c1, c0, level)
+        Further constraints ``c2 α² + c1[k] α + c0[k] <= level`` per state ``k`` (e.g. an RMS
+        limit), each convex in every state (``c2 >= 0``).
+
+    Returns
+    -------
+    tuple or None
+        ``(alpha, value, state)`` of the minimiser, or None if nothing is feasible.
+        Among minimisers within rounding the smallest compliance is returned.
+    """
+    if set_lo.size == 0:
+        return None
+    lower, upper = float(set_lo[0]), float(set_hi[-1])
+    inner = breaks[(breaks >= lower) & (breaks <= upper)]
+    ends = np.unique(np.concatenate((inner, set_lo, set_hi[np.isfinite(set_hi)])))
+    # candidates 1: every elementary end point that is feasible, with its own state
+    pts = ends[in_set(ends, set_lo, set_hi)]
+    at_break = np.isin(pts, breaks)
+    pts_at_break = pts[at_break]
+    pts = pts[~at_break]  # a breakpoint's own value is a rounding artefact but for an isolated point
+    pk = state_of_point(pts)
+    ok = _meets(sublevels, pk, pts)
+    pts, pk = pts[ok], pk[ok]
+    # candidates 2: the open elementary intervals, each inside one piece and either feasible or not
+    left = ends
+    right = np.concatenate((ends[1:], [np.inf])) if not math.isfinite(upper) else ends[1:]
+    left = left[: right.size]
+    mid = np.where(np.isfinite(right), 0.5 * (left + right), left + np.maximum(1.0, abs(left)))
+    seg_ok = (right > left) & in_set(mid, set_lo, set_hi)
+    left, right, mid = left[seg_ok], right[seg_ok], mid[seg_ok]
+    k = np.searchsorted(breaks, mid, side="left")
+    lo, hi = left.copy(), right.copy()
+    for c2, c1, c0, level in sublevels:
+        slo, shi = quadratic_sublevel(c2, c1[k], c0[k], level)
+        lo, hi = np.maximum(lo, slo), np.minimum(hi, shi)
+    live = lo <= hi
+    lo, hi, k, left, right = lo[live], hi[live], k[live], left[live], right[live]
+    b1 = a1[k]
+    if a2 > 0:  # convex in every piece: its vertex, clipped
+        seg_x, seg_k = np.clip(-b1 / (2.0 * a2), lo, hi), k
+    else:  # linear or concave in every piece: an end of each interval
+        seg_x, seg_k = np.concatenate((lo, hi)), np.concatenate((k, k))
+        left, right = np.concatenate((left, left)), np.concatenate((right, right))
+        grows = np.isinf(seg_x) & (a2 == 0) & (a1[seg_k] * np.sign(seg_x) >= 0)  # an end it increases towards
+        seg_x, seg_k, left, right = seg_x[~grows], seg_k[~grows], left[~grows], right[~grows]
+    if np.any(~np.isfinite(seg_x)):
+        raise ValueError("the energy decreases without bound as the compliance grows: give max_compliance_rad_per_nm")
+    # an open interval's infimum at one of its ends: a point just inside (the end belongs to another state)
+    width = right - left
+    step = np.minimum(0.25 * width, 1e-12 * np.maximum(np.abs(seg_x), 1e-300))
+    seg_x = np.where(seg_x <= left, left + step, np.where(seg_x >= right, right - step, seg_x))
+    if seg_x.size == 0 and pts.size == 0 and pts_at_break.size:  # only isolated feasible points remain
+        pts = pts_at_break
+        pk = state_of_point(pts)
+        ok = _meets(sublevels, pk, pts)
+        pts, pk = pts[ok], pk[ok]
+    cand_x = np.concatenate((pts, seg_x))
+    cand_k = np.concatenate((pk, seg_k))
+    if cand_x.size == 0:
+        return None
+    value = a2 * cand_x * cand_x + a1[cand_k] * cand_x + a0[cand_k]
+    best = float(np.min(value))
+    tie = value <= best + 1e-12 * max(abs(best), 1e-300) + 1e-300
+    j = int(np.flatnonzero(tie)[np.argmin(cand_x[tie])])
+    xb, kb = float(cand_x[j]), int(cand_k[j])
+    return xb, float(value[j]), kb
+
+
+def _meets(sublevels, k, x) -> np.ndarray:
+    ok = np.ones(x.shape, dtype=bool)
+    for c2, c1, c0, level in sublevels:
+        ok &= c2 * x * x + c1[k] * x + c0[k] <= level
+    return ok
