@@ -231,3 +231,16 @@ def test_a_user_folder_joins_the_catalogue(tmp_path):
     assert isinstance(c, Catalogue) and ("CU_M1", "CU_G_R10") in c.pairs and c.pairs_listed["mine_compatibility.csv"] == 1
     with pytest.raises(ValueError, match="manufacturers: unknown"):
         load_catalogue(["Nobody"])
+
+
+@pytest.mark.parametrize("name, key", [("maxon_ec90flat_260w_48v", "MM_500267"), ("maxon_ec4pole22_90w_24v", "MM_323218"),
+                                       ("maxon_ec4pole22_90w_48v", "MM_323220")])
+def test_yaml_records_from_other_sources_agree_with_mgdb(cat, name, key):
+    """Two independent transcriptions of the same maxon datasheet (the YAML record's source and MGDB)."""
+    y, m = motor(name), cat.motors[key]
+    assert y.torque_constant_nm_per_a == pytest.approx(m.torque_constant_nm_per_a, rel=0.01)
+    assert y.terminal_resistance_ohm == pytest.approx(m.resistance_ohm, rel=0.01)
+    assert y.rotor_inertia_kg_m2 == pytest.approx(m.rotor_inertia_kg_m2, rel=0.01)
+    assert y.continuous_current_a == pytest.approx(m.continuous_current_a, rel=0.01)
+    assert y.thermal_resistance_winding_housing_k_per_w == pytest.approx(m.rth_winding_housing_k_per_w, rel=0.01)
+    assert y.thermal_resistance_housing_ambient_k_per_w == pytest.approx(m.rth_housing_ambient_k_per_w, rel=0.01)
