@@ -159,9 +159,20 @@ def test_activity_mix_is_the_brute_force_weighted_optimum():
                                                                        and ok["voltage"][0])
 
 
+def _per_kg(name, joint):
+    """A trajectory per kg of body mass, as variation_study takes (the 1 kg is intended, not a unit slip)."""
+    import warnings
+
+    from seadesign.plausibility import PlausibilityWarning
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PlausibilityWarning)
+        return data.gait(name, joint, 1.0)
+
+
 def test_robust_design_holds_at_every_vertex_independently():
     act = sd.ActuatorParams.table_i().replace(gear_ratio=20.0)
-    res = atlas.variation_study(data.gait("walk_Winter", "knee", 1.0), act, atlas.paper_limits(), 70.0,
+    res = atlas.variation_study(_per_kg("walk_Winter", "knee"), act, atlas.paper_limits(), 70.0,
                                 draws=2000, seed=3)
     a = res["robust"].compliance_rad_per_nm
     g1 = read("walk_Winter", "knee", 1.0)
@@ -198,7 +209,7 @@ def test_nonlinear_never_worse_and_bad_inputs_are_refused():
     with pytest.raises(ValueError, match="weights must name the same activities"):
         atlas.activity_mix({"a": data.gait("walk_Winter")}, {"b": 1.0}, act, {})
     with pytest.raises(ValueError, match="body_mass_range_kg must be increasing"):
-        atlas.variation_study(data.gait("walk_Winter", body_mass_kg=1.0), act, {}, body_mass_range_kg=(110, 50))
+        atlas.variation_study(_per_kg("walk_Winter", "knee"), act, {}, body_mass_range_kg=(110, 50))
     with pytest.raises(ValueError, match="max_elongation_deg must be positive"):
         atlas.paper_limits(-1)
     with pytest.raises(ValueError, match="unknown gait trajectory 'jog'"):

@@ -18,9 +18,15 @@ Every call goes through :func:`classify`, which records one outcome per call:
     a valid degenerate input (``valid=True``) refused.
 
 Warnings are errors inside the classifier (OpenCycleWarning is ignored where the
-call asked for ``allow_open=True``). ``test_zz_summary`` runs last, prints the
-module x outcome table and fails on any silent-wrong, unnamed-error or
-refused-valid outcome, or if fewer than 2 000 calls were made.
+call asked for ``allow_open=True``).
+
+Every case asserts on its own: a silent-wrong, unnamed-error or refused-valid outcome
+raises :class:`FuzzCaseFailed` (an ``AssertionError``) at the call, so the table test or
+hypothesis example that made it fails there (and hypothesis shrinks it), whatever the
+order the tests run in. ``test_zz_summary`` only prints the module x outcome table of
+the calls made in this session (``SEADESIGN_FUZZ_REPORT=path`` writes it to a file); it
+is never the only place a wrong answer fails. The data/ and notebooks/ folders are
+checked unchanged after the module by a fixture.
 """
 
 from __future__ import annotations
@@ -89,6 +95,13 @@ OUTCOMES = ("ok", "named-error", "unnamed-error", "silent-wrong", "refused-valid
 
 class Wrong(Exception):
     """Raised by checks and wrappers: the call's result contradicts an independent check."""
+
+
+class FuzzCaseFailed(AssertionError):
+    """A fuzz case whose outcome is silent-wrong, unnamed-error or refused-valid (raised by :func:`classify`)."""
+
+
+FAILING_OUTCOMES = ("unnamed-error", "silent-wrong", "refused-valid")
 
 
 class CLIRefused(Exception):
@@ -206,7 +219,7 @@ def classify(module, label, fn, /, *args, check=None, valid=False, names=None, i
         names = tuple(kw)
     elif isinstance(names, str):
         names = (names,)
-    outcome, detail = "ok", ""
+    outcome, detail, cause = "ok", "", None
     with warnings.catch_warnings(), _memory_cap():
         warnings.simplefilter("error")
         warnings.filterwarnings("ignore", category=DeprecationWarning)
@@ -220,12 +233,13 @@ def classify(module, label, fn, /, *args, check=None, valid=False, names=None, i
                 raise Wrong(f"non-finite value at {bad}: {_short(result)}")
             if check is not None:
                 check(result)
-        except (Wrong, AssertionError) as exc:
-            outcome, detail = "silent-wrong", str(exc) or "check failed"
+        except (Wrong, AssertionError) as exc:  # recorded, then re-raised below: never swallowed
+            outcome, detail, cause = "silent-wrong", str(exc) or "check failed", exc
         except RuntimeWarning as exc:
             outcome, detail = ("refused-valid" if valid else "silent-wrong"), f"RuntimeWarning: {exc}"
+            cause = exc
         except Exception as exc:  # noqa: BLE001 - classifying every exception is the point
-            msg = str(exc)
+            msg, cause = str(exc), exc
             if valid:
                 outcome, detail = "refused-valid", f"{type(exc).__name__}: {msg}"
             elif isinstance(exc, NAMED + (Warning,)) and (not names or any(n.lower() in msg.lower() for n in names)):
@@ -234,6 +248,8 @@ def classify(module, label, fn, /, *args, check=None, valid=False, names=None, i
                 outcome = "unnamed-error"
                 detail = f"{type(exc).__name__}: {msg} (expected a name from {list(names)})"
     RESULTS.append(dict(module=module, label=label, outcome=outcome, detail=detail[:400]))
+    if outcome in FAILING_OUTCOMES:
+        raise FuzzCaseFailed(f"[{outcome}] {module}: {label} -> {detail}") from cause
     return outcome
 
 
@@ -828,8 +844,9 @@ def test_design_table():
         for method in ("auto", "cvxpy"):
             for me in (1e-9, 1e-6, 1e-3, 0.01):
                 kw = dict(max_elongation_rad=me, segments=seg, method=method)
+                # feasible (the rigid spring meets any elongation bound): a refusal is refused-valid, not a pass
                 classify(m, f"design_spring(sin2, max_elongation_rad={me}, segments={seg}, method={method})",
-                         design_spring, SIN2, ACT, **kw, names=("max_elongation_rad",),
+                         design_spring, SIN2, ACT, **kw, valid=True,
                          check=design_check(SIN2, max_elongation_rad=me))
             kw = dict(max_velocity_rad_per_s=True, max_elongation_rad=math.radians(15), max_torque_nm=True,
                       max_voltage_v=True, segments=seg, method=method)
@@ -1121,13 +1138,19 @@ def test_baselines_tasks_table():
 
 
 def _cross_feasible(two, me):
+    """Each design's "feasible on every task" against an independent check: redesign it and measure its elongation."""
     def chk(df):
-        feas_cols = [c for c in df.columns if "feasible" in str(c).lower()]
-        if not feas_cols:
-            return
-        for c in feas_cols:
-            if df[c].dtype == object or df[c].isna().any():
-                raise Wrong(f"column {c!r} holds non-boolean/NaN feasibility: {df[c].tolist()}")
+        t = df.set_index("design")
+        col = "feasible on every task"
+        _assert(col in t.columns and t[col].dtype == bool, f"no boolean {col!r} column: {df.dtypes.to_dict()}")
+        designs = {f"{k} only": design_spring(v, ACT, segments=2, max_elongation_rad=me) for k, v in two.items()}
+        designs["weighted"] = design_spring([design.Task(v, name=k) for k, v in two.items()], ACT, segments=2,
+                                            max_elongation_rad=me)
+        for name, d in designs.items():
+            # FEASIBILITY_RTOL: the design's own tolerance on a bound it meets with equality
+            want = all(np.max(np.abs(d.spring.elongation_rad(v.torque_nm))) <= me * (1 + FEASIBILITY_RTOL)
+                       for v in two.values())
+            _assert(bool(t.loc[name, col]) == want, f"{name}: {col}={t.loc[name, col]!r}, measured {want}")
     return chk
 
 
@@ -1692,6 +1715,15 @@ WALK_KNEE = data.gait("walk_Winter", "knee", 70.0)
 LIMITS = atlas.paper_limits()
 
 
+def _per_kg(name, joint):
+    """A trajectory per kg of body mass (torques in N·m/kg), as variation_study takes: the 1 kg is intended."""
+    from seadesign.plausibility import PlausibilityWarning
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PlausibilityWarning)
+        return data.gait(name, joint, 1.0)
+
+
 def test_atlas_table(tmp_path):
     m = "atlas"
     classify(m, "paper_limits()", atlas.paper_limits, valid=True,
@@ -1780,7 +1812,7 @@ def test_atlas_table(tmp_path):
     for ld in [{}, None, {"a": None}]:
         classify(m, f"activity_mix(loads={_bad_label(ld)})", atlas.activity_mix, ld, {"a": 1.0}, ACT, {},
                  names=("loads", "traj", "weights"), raw=True, check=REFUSE)
-    per_kg = data.gait("walk_Winter", "knee", 1.0)
+    per_kg = _per_kg("walk_Winter", "knee")
     classify(m, "variation_study(walk knee, 200 draws)", atlas.variation_study, per_kg, ACT.replace(gear_ratio=20.0),
              LIMITS, draws=200, raw=True, valid=True, check=lambda r: _assert(len(r["table"]) >= 1, r["table"]))
     for kw, nm in [(dict(body_mass_kg=0.0), "body_mass_kg"), (dict(body_mass_range_kg=(110.0, 50.0)), "body_mass_range"),
@@ -2040,25 +2072,35 @@ def test_h_energy(c, traj, fn):
 
 
 # ----------------------------------------------------------------------------------------------- summary
-def test_zz_summary():
+@pytest.fixture(scope="module", autouse=True)
+def _no_side_effects():
+    """After the module: data/ and notebooks/ unchanged, no new top-level entry (any order, any subset)."""
+    yield
+    assert _tree_hash(ROOT / "data", ROOT / "notebooks") == HASH_BEFORE, "data/ or notebooks/ changed"
+    assert _top_level() == TOP_BEFORE, f"new top-level entries {_top_level() ^ TOP_BEFORE}"
+
+
+def summary_table(results) -> str:
+    """The module x outcome table of ``results`` (the calls recorded by :func:`classify`)."""
     table = collections.defaultdict(collections.Counter)
-    for r in RESULTS:
+    for r in results:
         table[r["module"]][r["outcome"]] += 1
     width = max([len(k) for k in table] + [8])
     lines = [f"{'module':<{width}} " + " ".join(f"{o:>13}" for o in OUTCOMES) + f" {'total':>6}"]
     for mod in sorted(table):
         c = table[mod]
         lines.append(f"{mod:<{width}} " + " ".join(f"{c[o]:>13}" for o in OUTCOMES) + f" {sum(c.values()):>6}")
-    tot = collections.Counter(r["outcome"] for r in RESULTS)
-    lines.append(f"{'TOTAL':<{width}} " + " ".join(f"{tot[o]:>13}" for o in OUTCOMES) + f" {len(RESULTS):>6}")
-    failing = [r for r in RESULTS if r["outcome"] in ("unnamed-error", "silent-wrong", "refused-valid")]
-    report = "\n".join(lines) + "\n\nFAILING CASES\n" + "\n".join(
+    tot = collections.Counter(r["outcome"] for r in results)
+    lines.append(f"{'TOTAL':<{width}} " + " ".join(f"{tot[o]:>13}" for o in OUTCOMES) + f" {len(results):>6}")
+    failing = [r for r in results if r["outcome"] in FAILING_OUTCOMES]
+    return "\n".join(lines) + "\n\nFAILING CASES (each also failed its own test)\n" + "\n".join(
         f"[{r['outcome']}] {r['module']}: {r['label']} -> {r['detail']}" for r in failing)
+
+
+def test_zz_summary():
+    """Print the table of this session's calls (informational: each case asserted where it ran)."""
+    report = summary_table(RESULTS)
     print(report)
     out = os.environ.get("SEADESIGN_FUZZ_REPORT")
     if out:
         Path(out).write_text(report + "\n")
-    assert _tree_hash(ROOT / "data", ROOT / "notebooks") == HASH_BEFORE, "data/ or notebooks/ changed"
-    assert _top_level() == TOP_BEFORE, f"new top-level entries {_top_level() ^ TOP_BEFORE}"
-    assert len(RESULTS) >= 2000, f"only {len(RESULTS)} calls"
-    assert not failing, f"{len(failing)} failing fuzz case(s):\n" + report
