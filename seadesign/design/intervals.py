@@ -167,7 +167,9 @@ def minimize_pieces(breaks, state_of_point, a2, a1, a0, set_lo, set_hi, sublevel
     ends = np.unique(np.concatenate((inner, set_lo, set_hi[np.isfinite(set_hi)])))
     # candidates 1: every elementary end point that is feasible, with its own state
     pts = ends[in_set(ends, set_lo, set_hi)]
-    at_break = np.isin(pts, breaks)
+    j = np.searchsorted(breaks, pts)
+    at_break = (j < breaks.size) & (breaks[np.minimum(j, breaks.size - 1)] == pts) if breaks.size else np.zeros(
+        pts.size, dtype=bool)
     pts_at_break = pts[at_break]
     pts = pts[~at_break]  # a breakpoint's own value is a rounding artefact but for an isolated point
     pk = state_of_point(pts)

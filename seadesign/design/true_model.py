@@ -44,6 +44,7 @@ import numpy as np
 
 from ..model import (coulomb_level_nm, elongation_rad, motor_torque_nm, motor_velocity_rad_per_s,
                      standstill_threshold_rad_per_s, supply_voltage_v)
+from .._cache import cached_on
 from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLimit
 from .drive_limits import CurrentLimit, RmsCurrentLimit
 from .errors import InfeasibleDesignError
@@ -75,107 +76,167 @@ def covers(objective, constraints) -> str | None:
     return None
 
 
+class _Windows:
+    r"""A trajectory's standstill windows at one compliance scale: what no actuator changes (cached per trajectory).
+
+    With :math:`u_i = r\dot q_{l,i}`, :math:`v_i = -rs\dot\tau_{l,i}` and the threshold
+    :math:`\theta = 10^{-9}r\max|\dot q_l|`, the window of a moving sample (:math:`\dot\tau_{l,i} \ne 0`)
+    is :math:`z_i \pm \theta/|v_i|` with :math:`z_i = \dot q_{l,i}/(s\dot\tau_{l,i})`: the ratio ``r`` cancels.
+    """
+
+    def __init__(self, traj, scale, band):
+        qd, td = traj.velocity_rad_per_s, scale * traj.torque_rate_nm_per_s
+        moving = td != 0
+        self.moving = np.flatnonzero(moving)
+        safe = td[self.moving]
+        z = qd[self.moving] / safe
+        half = band / np.abs(safe)
+        enter, leave = z - half, z + half
+        m = self.moving.size
+        pos = np.concatenate((enter, leave))
+        kind = np.concatenate((np.zeros(m, dtype=np.int8), np.ones(m, dtype=np.int8)))
+        self.order = np.lexsort((kind, pos))  # entering before leaving at a tie
+        self.pos = pos[self.order]
+        self.enters = np.sort(enter)
+        self.enter, self.leave = enter, leave
+        # the Coulomb sign below the window (α → -∞) and above it: sign(v) = -sign(τ̇)
+        self.below = np.sign(safe)
+        still = np.abs(qd) <= band
+        self.still_sign = np.where(still, 0.0, np.sign(qd))[~moving]
+
+    def state_of_point(self, x):
+        """The state (number of events applied) at each point ``x``: entering events at ``x`` included."""
+        at = np.searchsorted(self.enters, x, side="right") - np.searchsorted(self.enters, x, side="left")
+        return np.searchsorted(self.pos, x, side="left") + at
+
+
+def _windows(traj, actuator, scale) -> _Windows:
+    """The windows of ``traj`` at ``scale`` (the band :math:`\\theta/r` from the package's one threshold)."""
+    cache = cached_on(traj, "_true_model_windows", dict)
+    w = cache.get(scale)
+    if w is None:
+        band = standstill_threshold_rad_per_s(traj, actuator) / actuator.gear_ratio  # the same for every r
+        w = cache[scale] = _Windows(traj, scale, band)
+    return w
+
+
 class _Block:
     """One scenario's per-sample affine channels and Coulomb data (eqs. 7, 1, 5 at a tolerance scale)."""
 
     def __init__(self, sc):
         act, p = sc.actuator, sc.parts
-        n = sc.traj.n_samples
-        self.sc, self.n = sc, n
+        self.sc, self.n = sc, sc.traj.n_samples
+        self.win = _windows(sc.traj, act, sc.scale)
         self.u, self.v = p.velocity.offset, p.velocity.slope
         self.T0, self.T1 = p.torque.offset, p.torque.slope
         self.V0, self.V1 = p.voltage.offset, p.voltage.slope
         mu = coulomb_level_nm(sc.traj.torque_nm, act)
-        self.mu = np.broadcast_to(np.asarray(mu, dtype=float), (n,))
+        self.mu = np.broadcast_to(np.asarray(mu, dtype=float), (self.n,))
         self.kt, self.rm = act.torque_constant_nm_per_a, act.resistance_ohm
         self.km2 = act.motor_constant_nm_per_sqrt_w ** 2
         self.w = sc.weight * sc.traj.dt_s
-        thr = standstill_threshold_rad_per_s(sc.traj, act)
-        moving = self.v != 0
-        self.events = moving & (self.mu != 0)  # samples whose Coulomb sign changes with the compliance
-        safe = np.where(moving, self.v, 1.0)
-        z = -self.u / safe
-        half = thr / np.abs(safe)
-        self.enter, self.leave = z - half, z + half  # the standstill window [enter, leave]
-        # the sign below the window (α → -∞), inside it, and above it
-        still = np.where(np.abs(self.u) <= thr, 0.0, np.sign(self.u))
-        self.s_below = np.where(moving, -np.sign(self.v), still)
-        self.s_above = np.where(moving, np.sign(self.v), still)
-
-    def energy_coef(self, s):
-        """``(a1, a0)`` per sample of eq. 8's integrand times its weight, Coulomb sign ``s``."""
-        c = self.T0 + self.mu * s
-        a1 = self.w * (2.0 * self.T1 * c / self.km2 + self.T1 * self.u + c * self.v)
-        a0 = self.w * (c * c / self.km2 + c * self.u)
-        return a1, a0
+        # every sample's sign below all windows: -sign(v) where moving, the fixed sign where not
+        self.s0 = np.empty(self.n)
+        fixed = np.ones(self.n, dtype=bool)
+        fixed[self.win.moving] = False
+        self.s0[self.win.moving] = self.win.below
+        self.s0[fixed] = self.win.still_sign
+        self.fixed = fixed
 
     @property
     def a2(self) -> float:
         return float(self.w * np.sum(self.T1 * self.T1 / self.km2 + self.T1 * self.v))
 
-    def rms_coef(self, s):
-        """``(c1, c0)`` per sample of the mean squared current, Coulomb sign ``s``."""
-        c = self.T0 + self.mu * s
+    def energy_start(self):
+        """``(a1, a0)`` of eq. 8 below every window (summed over the samples), weighted."""
+        c = self.T0 + self.mu * self.s0
+        a1 = self.w * float(np.sum(2.0 * self.T1 * c / self.km2 + self.T1 * self.u + c * self.v))
+        a0 = self.w * float(np.sum(c * c / self.km2 + c * self.u))
+        return a1, a0
+
+    def energy_deltas(self):
+        r"""Change of ``(a1, a0)`` at each event, in the windows' sorted order.
+
+        A sign change :math:`s \to s'` of sample *i* changes :math:`c_i = T_{0,i} + \mu_i s` by
+        :math:`\mu_i(s' - s)`, hence :math:`a_1` by :math:`w\mu_i\Delta s(2T_{1,i}/k_m^2 + v_i)` and
+        :math:`a_0` by :math:`w(c'^2 - c^2)/k_m^2 + w\mu_i\Delta s\,u_i`.
+        """
+        i = self.win.moving
+        mu, T0, T1, u, v = self.mu[i], self.T0[i], self.T1[i], self.u[i], self.v[i]
+        s_from = np.concatenate((self.win.below, np.zeros(i.size)))  # entering: below → 0; leaving: 0 → above
+        s_to = np.concatenate((np.zeros(i.size), -self.win.below))
+        mu2, T02, T12, u2, v2 = (np.concatenate((x, x)) for x in (mu, T0, T1, u, v))
+        ds = s_to - s_from
+        c_from, c_to = T02 + mu2 * s_from, T02 + mu2 * s_to
+        d1 = self.w * mu2 * ds * (2.0 * T12 / self.km2 + v2)
+        d0 = self.w * ((c_to * c_to - c_from * c_from) / self.km2 + mu2 * ds * u2)
+        o = self.win.order
+        return d1[o], d0[o]
+
+    def rms(self):
+        """Mean squared current: ``c2`` and ``(c1, c0)`` per state of this scenario's own events."""
         f = 1.0 / (self.n * self.kt * self.kt)
-        return 2.0 * f * self.T1 * c, f * c * c
+        c = self.T0 + self.mu * self.s0
+        c1, c0 = 2.0 * f * float(np.sum(self.T1 * c)), f * float(np.sum(c * c))
+        i = self.win.moving
+        mu, T0, T1 = self.mu[i], self.T0[i], self.T1[i]
+        s_from = np.concatenate((self.win.below, np.zeros(i.size)))
+        s_to = np.concatenate((np.zeros(i.size), -self.win.below))
+        mu2, T02, T12 = (np.concatenate((x, x)) for x in (mu, T0, T1))
+        c_from, c_to = T02 + mu2 * s_from, T02 + mu2 * s_to
+        o = self.win.order
+        d1 = (2.0 * f * T12 * (c_to - c_from))[o]
+        d0 = (f * (c_to * c_to - c_from * c_from))[o]
+        return (f * float(np.sum(self.T1 * self.T1)), np.concatenate(([c1], c1 + np.cumsum(d1))),
+                np.concatenate(([c0], c0 + np.cumsum(d0))))
 
     def peak_channel(self, con):
         """``(offset, slope, coulomb)`` of the quantity a peak limit bounds (Coulomb term times the sign)."""
         if isinstance(con, VelocityLimit):
-            return self.u, self.v, np.zeros(self.n)
+            return self.u, self.v, None
         if isinstance(con, TorqueLimit):
             return self.T0, self.T1, self.mu
         if isinstance(con, CurrentLimit):
             return self.T0 / self.kt, self.T1 / self.kt, self.mu / self.kt
         if isinstance(con, VoltageLimit):
-            return self.V0, self.V1, self.mu * self.rm / self.kt
+            return self.V0, self.V1, self.mu * (self.rm / self.kt)
         raise TypeError(type(con).__name__)
 
 
 def _forbidden(block, con):
-    """Open intervals of compliance that limit ``con`` forbids on one scenario (ends, two arrays)."""
+    """Open intervals of compliance that limit ``con`` forbids on one scenario (two arrays of ends)."""
     if isinstance(con, ElongationLimit):
-        tau = block.sc.traj.torque_nm
-        peak = block.sc.scale * float(np.max(np.abs(tau)))
+        peak = block.sc.scale * float(np.max(np.abs(block.sc.traj.torque_nm)))
         if peak == 0:
             return np.empty(0), np.empty(0)
         return np.array([-np.inf, con.bound / peak]), np.array([-con.bound / peak, np.inf])
     o, s, c = block.peak_channel(con)
     B = con.bound
-    ev = block.events & (c != 0)
-    lo_out, hi_out = [], []
-    # samples without a sign change: one interval over the whole line
-    fixed = ~ev
-    sgn = block.s_above[fixed]
-    lo, hi = abs_affine_interval(o[fixed] + c[fixed] * sgn, s[fixed], B)
-    _minus(lo_out, hi_out, -np.inf, np.inf, lo, hi)
-    if np.any(ev):
-        e, lv = block.enter[ev], block.leave[ev]
-        oe, se, ce = o[ev], s[ev], c[ev]
-        below, above = block.s_below[ev], block.s_above[ev]
-        lo, hi = abs_affine_interval(oe + ce * below, se, B)
-        _minus(lo_out, hi_out, -np.inf, e, lo, hi)
-        lo, hi = abs_affine_interval(oe, se, B)  # in the window the sign is 0
-        # the window is closed: what it forbids reaches one ulp beyond its ends
-        _minus(lo_out, hi_out, np.nextafter(e, -np.inf), np.nextafter(lv, np.inf), lo, hi, closed=(e, lv))
-        lo, hi = abs_affine_interval(oe + ce * above, se, B)
-        _minus(lo_out, hi_out, lv, np.inf, lo, hi)
-    return np.concatenate(lo_out), np.concatenate(hi_out)
-
-
-def _minus(lo_out, hi_out, a, b, lo, hi, closed=None):
-    """Append the open intervals of region ``(a, b)`` outside ``[lo, hi]`` (per sample)."""
-    a = np.broadcast_to(a, np.shape(lo))
-    b = np.broadcast_to(b, np.shape(lo))
-    empty = lo > hi
-    if closed is not None:  # a closed region: the allowed part keeps its own closed ends
-        lo = np.where(lo <= closed[0], a, lo)
-        hi = np.where(hi >= closed[1], b, hi)
-    # forbidden: (a, lo) and (hi, b), or all of (a, b) where nothing is allowed
-    lo_out.append(np.where(empty, a, a))
-    hi_out.append(np.where(empty, b, np.minimum(lo, b)))
-    lo_out.append(np.where(empty, b, np.maximum(hi, a)))
-    hi_out.append(np.where(empty, b, b))
+    if c is None:  # no Coulomb term (the velocity): one interval per sample over the whole line
+        lo, hi = abs_affine_interval(o, s, B)
+        return np.concatenate((np.full(lo.size, -np.inf), hi)), np.concatenate((lo, np.full(lo.size, np.inf)))
+    win, i, f = block.win, block.win.moving, block.fixed
+    lo_f, hi_f = abs_affine_interval(o[f] + c[f] * block.s0[f], s[f], B)
+    oi, si, ci = o[i], s[i], c[i]
+    e, lv = win.enter, win.leave
+    # the three regions of each moving sample: below its window, the window (sign 0, closed), above it
+    lo3, hi3 = abs_affine_interval(np.concatenate((oi + ci * win.below, oi, oi - ci * win.below)),
+                                   np.concatenate((si, si, si)), B)
+    m = i.size
+    a = np.concatenate((np.full(m, -np.inf), np.nextafter(e, -np.inf), lv))
+    b = np.concatenate((e, np.nextafter(lv, np.inf), np.full(m, np.inf)))
+    # in the closed window an allowed end at or beyond the window's own end keeps that end
+    w_lo, w_hi = lo3[m:2 * m], hi3[m:2 * m]
+    lo3[m:2 * m] = np.where(w_lo <= e, a[m:2 * m], w_lo)
+    hi3[m:2 * m] = np.where(w_hi >= lv, b[m:2 * m], w_hi)
+    A = np.concatenate((np.full(lo_f.size, -np.inf), a))
+    Bn = np.concatenate((np.full(lo_f.size, np.inf), b))
+    LO, HI = np.concatenate((lo_f, lo3)), np.concatenate((hi_f, hi3))
+    empty = LO > HI
+    # forbidden: (A, LO) and (HI, B), or all of (A, B) where nothing is allowed
+    first_hi = np.where(empty, Bn, np.minimum(LO, Bn))
+    second_lo = np.where(empty, Bn, np.maximum(HI, A))
+    return np.concatenate((A, second_lo)), np.concatenate((first_hi, Bn))
 
 
 def solve(problem, constraints, lower, upper):
@@ -204,44 +265,47 @@ def solve(problem, constraints, lower, upper):
     """
     hi_bound = math.inf if upper is None else float(upper)
     blocks = [_Block(sc) for sc in problem.scenarios]
-    # the breakpoints (window ends) of every scenario, entering before leaving at a tie
-    pos, kind, owner, index = [], [], [], []
-    for b, blk in enumerate(blocks):
-        idx = np.flatnonzero(blk.events)
-        pos += [blk.enter[idx], blk.leave[idx]]
-        kind += [np.zeros(idx.size, dtype=np.int8), np.ones(idx.size, dtype=np.int8)]
-        owner += [np.full(2 * idx.size, b)]
-        index += [idx, idx]
-    pos, kind = np.concatenate(pos), np.concatenate(kind)
-    owner = np.concatenate(owner) if owner else np.empty(0, dtype=int)
-    index = np.concatenate(index) if index else np.empty(0, dtype=int)
-    order = np.lexsort((kind, pos))
-    pos, kind, owner, index = pos[order], kind[order], owner[order], index[order]
+    if len(blocks) == 1:
+        blk = blocks[0]
+        pos, state_of_point = blk.win.pos, blk.win.state_of_point
+        merged = None
+    else:  # every scenario's events in one sorted list
+        allpos = np.concatenate([b.win.pos for b in blocks])
+        merged = np.argsort(allpos, kind="stable")
+        pos = allpos[merged]
+        enters = np.sort(np.concatenate([b.win.enters for b in blocks]))
+
+        def state_of_point(x):
+            at = np.searchsorted(enters, x, side="right") - np.searchsorted(enters, x, side="left")
+            return np.searchsorted(pos, x, side="left") + at
 
     a2 = sum(blk.a2 for blk in blocks)
-    d1, d0 = np.zeros(pos.size), np.zeros(pos.size)
-    start1 = start0 = 0.0
-    rms = [(c, blk) for c in constraints if isinstance(c, RmsCurrentLimit) for blk in blocks]
-    rms_vel = [(c, blk) for c in constraints if isinstance(c, VelocityLimit) and c.p == 2.0 for blk in blocks]
-    sub = []
-    for b, blk in enumerate(blocks):
-        s1, s0 = blk.energy_coef(blk.s_below)
-        start1, start0 = start1 + float(np.sum(s1)), start0 + float(np.sum(s0))
-        for k, (s_from, s_to) in enumerate(((blk.s_below, 0.0), (0.0, blk.s_above))):
-            sel = (owner == b) & (kind == k)
-            i = index[sel]
-            f1, f0 = blk.energy_coef(np.broadcast_to(s_from, (blk.n,)))
-            t1, t0 = blk.energy_coef(np.broadcast_to(s_to, (blk.n,)))
-            d1[sel], d0[sel] = (t1 - f1)[i], (t0 - f0)[i]
+    starts = [blk.energy_start() for blk in blocks]
+    start1, start0 = sum(s[0] for s in starts), sum(s[1] for s in starts)
+    deltas = [blk.energy_deltas() for blk in blocks]
+    d1 = np.concatenate([d[0] for d in deltas])
+    d0 = np.concatenate([d[1] for d in deltas])
+    if merged is not None:
+        d1, d0 = d1[merged], d0[merged]
     a1 = np.concatenate(([start1], start1 + np.cumsum(d1)))
     a0 = np.concatenate(([start0], start0 + np.cumsum(d0)))
-    for con, blk in rms:  # mean squared current <= bound², one convex quadratic per piece
-        sub.append(_rms_states(blk, blk.rms_coef, pos, kind, owner, index, blocks.index(blk), con.bound ** 2,
-                               float(np.sum(blk.T1 ** 2)) / (blk.n * blk.kt ** 2)))
-    for con, blk in rms_vel:  # mean squared motor velocity: no sign, one quadratic everywhere
-        n = blk.n
-        sub.append((float(np.sum(blk.v ** 2)) / n, np.full(pos.size + 1, 2.0 * float(np.sum(blk.u * blk.v)) / n),
-                    np.full(pos.size + 1, float(np.sum(blk.u ** 2)) / n), con.bound ** 2))
+
+    sub = []
+    for con in constraints:
+        if isinstance(con, RmsCurrentLimit):
+            for b, blk in enumerate(blocks):  # mean squared current <= bound², convex per piece
+                c2, c1, c0 = blk.rms()
+                if merged is not None:  # the scenario's states over the merged events
+                    own = np.zeros(pos.size + 1, dtype=np.int64)
+                    owner = np.concatenate([np.full(x.win.pos.size, k) for k, x in enumerate(blocks)])[merged]
+                    own[1:] = np.cumsum(owner == b)
+                    c1, c0 = c1[own], c0[own]
+                sub.append((c2, c1, c0, con.bound ** 2))
+        elif isinstance(con, VelocityLimit) and con.p == 2.0:
+            for blk in blocks:  # mean squared motor velocity: no sign, one quadratic everywhere
+                n = blk.n
+                sub.append((float(np.sum(blk.v ** 2)) / n, np.full(pos.size + 1, 2.0 * float(np.sum(blk.u * blk.v)) / n),
+                            np.full(pos.size + 1, float(np.sum(blk.u ** 2)) / n), con.bound ** 2))
 
     flo, fhi = [], []
     for con in constraints:
@@ -253,33 +317,12 @@ def solve(problem, constraints, lower, upper):
             fhi.append(hi)
     set_lo, set_hi = feasible_set(np.concatenate(flo) if flo else np.empty(0),
                                   np.concatenate(fhi) if fhi else np.empty(0), float(lower), hi_bound)
-    enters = pos[kind == 0]
-
-    def state_of_point(x):
-        at = np.searchsorted(enters, x, side="right") - np.searchsorted(enters, x, side="left")
-        return np.searchsorted(pos, x, side="left") + at
-
     best = minimize_pieces(pos, state_of_point, a2, a1, a0, set_lo, set_hi, sub)
     if best is None:
         names = [c.name for c in constraints]
         raise InfeasibleDesignError(
             "no linear spring meets every limit with friction kept (true model): " + ", ".join(names), names)
     return best[0], best[1]
-
-
-def _rms_states(blk, coef, pos, kind, owner, index, b, level, c2):
-    """Per-state coefficients of one scenario's mean squared current (its own events only change it)."""
-    s1, s0 = coef(blk.s_below)
-    d1, d0 = np.zeros(pos.size), np.zeros(pos.size)
-    for k, (s_from, s_to) in enumerate(((blk.s_below, 0.0), (0.0, blk.s_above))):
-        sel = (owner == b) & (kind == k)
-        i = index[sel]
-        f1, f0 = coef(np.broadcast_to(s_from, (blk.n,)))
-        t1, t0 = coef(np.broadcast_to(s_to, (blk.n,)))
-        d1[sel], d0[sel] = (t1 - f1)[i], (t0 - f0)[i]
-    c1 = np.concatenate(([float(np.sum(s1))], float(np.sum(s1)) + np.cumsum(d1)))
-    c0 = np.concatenate(([float(np.sum(s0))], float(np.sum(s0)) + np.cumsum(d0)))
-    return c2, c1, c0, level
 
 
 def limits_with_friction(tasks, actuator, constraints, spring, scales=(1.0,), fallback=None) -> dict:
