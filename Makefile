@@ -4,7 +4,7 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-$(shell cat environment-requirements.txt pyproject.toml | sha256sum | cut -c1-12)
 
-.PHONY: book test lint data rerun benchmark clean
+.PHONY: book test lint data rerun benchmark mutation clean
 
 $(STAMP): environment-requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -32,6 +32,19 @@ benchmark: $(STAMP)  ## the design core against the old one, the nonlinear solve
 	$(BIN)/python benchmarks/bench_core.py
 	$(BIN)/python benchmarks/bench_separable.py
 	$(BIN)/python benchmarks/bench_design.py
+
+MUTATION_DIR ?= $(or $(TMPDIR),/tmp)/seadesign-mutation
+MUTATE ?=
+MUTATION_TESTS ?=
+mutation: $(STAMP)  ## mutmut over the physics modules in a scratch copy (slow, not CI); MUTATE=, MUTATION_TESTS= narrow it
+	$(BIN)/pip install --quiet mutmut==3.8.1
+	rm -rf $(MUTATION_DIR) && mkdir -p $(MUTATION_DIR)
+	cp -r seadesign tests data pyproject.toml $(MUTATION_DIR)/
+	cp mutation/setup.cfg $(MUTATION_DIR)/setup.cfg
+	$(abspath $(BIN))/python mutation/only.py $(MUTATION_DIR)/setup.cfg "$(MUTATE)" "$(MUTATION_TESTS)"
+	cd $(MUTATION_DIR) && $(abspath $(BIN))/mutmut run --max-children $(shell nproc)
+	cd $(MUTATION_DIR) && $(abspath $(BIN))/mutmut results --all true > results.txt; \
+	  $(abspath $(BIN))/python $(CURDIR)/mutation/score.py results.txt
 
 clean:
 	rm -rf _build

@@ -92,11 +92,15 @@ def test_energy_finite_and_close_to_convex_near_optimum(bench, manifest):
     for (f, n, trial), g in bench.groupby(["frequency_hz", "stack_springs", "trial"]):
         e = electrical_energy_per_cycle(g.time_s, g.motor_current_a, g.supply_voltage_v, f)
         assert np.all(np.isfinite(e)) and e.size == 10
-    # away from the standstill kink (6 springs) the convex prediction is within 10 % per trial
+    # away from the standstill kink (6 springs) the predictions match the measured energy of the trial.
+    # Measured here: eq. 8 is 1.1 % and eq. 9 0.35 % from it. Tolerances: eq. 8 differs from the log by the
+    # bench's sensor noise and its friction model (the synthetic bench draws them); eq. 9 in addition drops the
+    # Coulomb cross terms (0.7 % of eq. 8 on this trial). 2 % and 3 % keep a margin over those and refuse a 5 % error.
     g = bench[(bench.stack_springs == 6) & (bench.frequency_hz == 2.0) & (bench.trial == 1)]
     e = electrical_energy_per_cycle(g.time_s, g.motor_current_a, g.supply_voltage_v, 2.0).sum()
-    conv = sd.energy_convex(data.trial_trajectory(g), act, comp["6"]["nominal_rad_per_nm"])
-    assert conv == pytest.approx(e, rel=0.1)
+    tr = data.trial_trajectory(g)
+    assert sd.energy_exact(tr, act, comp["6"]["nominal_rad_per_nm"]) == pytest.approx(e, rel=0.02)
+    assert sd.energy_convex(tr, act, comp["6"]["nominal_rad_per_nm"]) == pytest.approx(e, rel=0.03)
     # measured optimum lands between the stacks that bracket it
     opt = design_spring(data.trial_trajectory(g), act).compliance_rad_per_nm
     assert comp["4"]["nominal_rad_per_nm"] - 5e-4 < opt < comp["3"]["nominal_rad_per_nm"]

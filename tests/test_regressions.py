@@ -42,18 +42,34 @@ def test_2_flat_objective_gives_the_smallest_feasible_compliance(actuator, metho
 
 def test_3_monte_carlo_uses_eq1_with_the_package_sign_convention(actuator):
     traj = sd.LoadTrajectory.sinusoid(2.0)
-    best = design_spring(traj, actuator)  # the motor is at rest at this optimum
-    mc = tasks.monte_carlo(best.spring, traj, actuator, draws=5)
-    np.testing.assert_allclose(mc.energy_j, energy.energy_exact(traj, actuator, best.spring), rtol=1e-12)
+    # at the optimum (0.008) the motor is at rest and either Coulomb sign passes: test where it moves
+    for alpha in (0.003, 0.012):
+        dq = actuator.gear_ratio * (traj.velocity_rad_per_s - alpha * traj.torque_rate_nm_per_s)
+        assert np.min(np.abs(dq)) > 1e-3  # moving at every sample (asserted, not assumed)
+        mc = tasks.monte_carlo(alpha, traj, actuator, draws=5)
+        np.testing.assert_allclose(mc.energy_j, energy.energy_exact(traj, actuator, alpha), rtol=1e-12)
 
 
-def test_3_eq1_is_written_once():
-    import inspect
+def test_3_eq1_has_one_sign_convention():
+    """Behaviour, not source: every route to the motor torque and energy agrees with eq. 1 written out here.
 
-    for mod in (energy, tasks):
-        src = inspect.getsource(mod)
-        assert "np.sign(" not in src, f"{mod.__name__} evaluates a Coulomb sign itself"
-        assert "inertia_kg_m2 * ddq" not in src
+    Eq. 1: tau_m = I_m qdd_m + b_m qd_m + mu_t sign(qd_m) - tau_l/r; eq. 8: E = dt sum(tau_m^2/km^2 + tau_m qd_m).
+    A second copy of eq. 1 with another sign or threshold (in energy, tasks or model) would disagree here.
+    """
+    traj, a = sd.LoadTrajectory.sinusoid(2.0), 0.003
+    act = sd.ActuatorParams.table_i()
+    r = act.gear_ratio
+    dq = r * (traj.velocity_rad_per_s - a * traj.torque_rate_nm_per_s)
+    ddq = r * (traj.acceleration_rad_per_s2 - a * traj.torque_accel_nm_per_s2)
+    assert np.min(np.abs(dq)) > 1e-3
+    tau = act.inertia_kg_m2 * ddq + act.viscous_nm_s_per_rad * dq + act.coulomb_nm * np.sign(dq) - traj.torque_nm / r
+    km2 = act.torque_constant_nm_per_a**2 / act.resistance_ohm
+    e = traj.dt_s * np.sum(tau**2 / km2 + tau * dq)
+    np.testing.assert_allclose(model.motor_torque_nm(traj, act, a), tau, rtol=1e-12, atol=1e-12)
+    assert energy.energy_exact(traj, act, a) == pytest.approx(e, rel=1e-12)
+    assert energy.energy_exact_curve(traj, act, [a])[0] == pytest.approx(e, rel=1e-12)
+    assert tasks.monte_carlo(a, traj, act, draws=2).energy_j[0] == pytest.approx(e, rel=1e-12)
+    np.testing.assert_allclose(model.electrical_power_w(traj, act, a), tau**2 / km2 + tau * dq, rtol=1e-12, atol=1e-9)
 
 
 @pytest.mark.parametrize("chunk", [-1, 0, 1.5, "2"])

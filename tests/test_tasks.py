@@ -7,7 +7,7 @@ import pytest
 
 import seadesign as sd
 from seadesign import data, tasks
-from seadesign.design import InfeasibleDesignError, design_spring
+from seadesign.design import design_spring
 from seadesign.energy import approximation_gap
 from seadesign.model import electrical_power_w
 
@@ -44,21 +44,21 @@ def test_knee_design_beats_rigid_and_is_feasible(knee, actuator):
 def test_design_on_real_gait_files(actuator, name, joint):
     tr = data.gait(name, joint, body_mass_kg=75)
     act = actuator.replace(gear_ratio=20.0)
-    try:
-        d = design_spring(tr, act, **LIMITS)
-    except InfeasibleDesignError as exc:
-        # then the rigid actuator must violate the velocity limit too (the error is honest)
-        assert exc.conflicts
-        rigid_peak = act.gear_ratio * np.max(np.abs(tr.velocity_rad_per_s))
-        assert "max_velocity_rad_per_s (peak)" in exc.conflicts[0] or rigid_peak > act.max_velocity_rad_per_s
-        return
+    d = design_spring(tr, act, **LIMITS)  # every committed task is feasible at r = 20 (was behind a try: never taken)
     assert np.isfinite(d.energy_convex_j) and np.isfinite(d.energy_exact_j)
     assert 0 <= d.compliance_rad_per_nm < 0.1
     assert d.peak_velocity_rad_per_s <= act.max_velocity_rad_per_s * (1 + 1e-9)
     # eq. 9 drops integrals that vanish on a closed cycle; the published cycles do not close exactly, so
-    # their residue is part of the gap. Without it, eq. 9 is within a few percent of eq. 8 (motor rarely at rest).
+    # their residue is part of the gap. What is left are the three Coulomb terms eq. 9 drops, each bounded
+    # independently here from the trajectory: |2 mu tau_l sign/(r eta km^2)| <= 2 mu|tau_l|/(r eta km^2),
+    # |mu^2 (sign^2 - 1)/km^2| <= mu^2/km^2, |2 I_m mu qdd_m sign/km^2| <= 2 I_m mu |qdd_m|/km^2.
     residue = approximation_gap(tr, act, d.spring)["periodic_terms"]
-    assert d.energy_convex_j == pytest.approx(d.energy_exact_j - residue, rel=0.1, abs=0.5)
+    km2 = act.torque_constant_nm_per_a**2 / act.resistance_ohm
+    mu, r = act.coulomb_nm, act.gear_ratio
+    qdd_m = r * (tr.acceleration_rad_per_s2 - d.compliance_rad_per_nm * tr.torque_accel_nm_per_s2)
+    bound = tr.dt_s * np.sum(2 * mu * np.abs(tr.torque_nm) / (r * act.gear_efficiency * km2) + mu**2 / km2
+                             + 2 * act.inertia_kg_m2 * mu * np.abs(qdd_m) / km2)
+    assert abs(d.energy_convex_j - (d.energy_exact_j - residue)) <= bound * (1 + 1e-9)
 
 
 def test_multi_task_tradeoff(actuator):
