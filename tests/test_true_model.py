@@ -266,3 +266,54 @@ def test_infeasible_true_model_names_the_limits():
     with pytest.raises(InfeasibleDesignError, match="max_velocity_rad_per_s"):
         design_spring(sd.LoadTrajectory.sinusoid(2.0), sd.ActuatorParams.table_i(), model="true",
                       max_velocity_rad_per_s=1e-6, max_elongation_rad=1e-6)
+
+
+def test_winding_temperature_limit_is_a_temperature_with_friction_kept():
+    """The steady winding temperature (eq. 6 with R(T)) as a limit: the design's temperature meets it, by eq. 6."""
+    from seadesign.thermal import steady_state_temperature
+
+    rng = np.random.default_rng(5)
+    traj = spring_like(rng, n=200)
+    act, th = sd.ActuatorParams.table_i().replace(coulomb_nm=0.1), sd.ThermalParams.table_i()
+    free = design_spring(traj, act, model="true")
+    i_free = float(reference(traj, act, np.array([free.compliance_rad_per_nm]))["max_rms_current_a"][0])
+    i_min = float(np.min(reference(traj, act, np.linspace(0, 0.05, 50001))["max_rms_current_a"]))  # coolest spring
+    assert i_min < i_free
+    # between the coolest spring's temperature and the free design's: feasible, and binding
+    t_max = steady_state_temperature(0.5 * (i_min + i_free), act, th)[0]
+    d = design_spring(traj, act, model="true", max_winding_temperature_c=t_max, thermal=th)
+    value, bound = d.constraints["max_winding_temperature_c"]
+    assert bound == t_max
+    i_rms = reference(traj, act, np.array([d.compliance_rad_per_nm]))["max_rms_current_a"][0]
+    assert value == pytest.approx(steady_state_temperature(float(i_rms), act, th)[0], rel=1e-12)
+    assert value == pytest.approx(t_max, rel=1e-9)  # it binds: the free design was hotter
+    # the stand-in (friction neglected) misses this: the coolest spring by its RMS current is too hot by eq. 6
+    with pytest.raises(InfeasibleDesignError, match="max_winding_temperature_c"):
+        design_spring(traj, act, max_winding_temperature_c=t_max, thermal=th)
+
+
+def test_winding_temperature_limit_roundtrip_and_errors():
+    from seadesign.design.drive_limits import winding_temperature_limit
+    from seadesign.thermal import steady_state_temperature
+
+    act, th = sd.ActuatorParams.table_i(), sd.ThermalParams.table_i()
+    lim = winding_temperature_limit(100.0, act, th)
+    assert steady_state_temperature(lim.bound, act, th)[0] == pytest.approx(100.0, rel=1e-12)
+    with pytest.raises(TypeError, match="thermal must be a ThermalParams"):
+        design_spring(sd.LoadTrajectory.sinusoid(2.0), act, max_winding_temperature_c=100.0)
+    with pytest.raises(ValueError, match="above the ambient"):
+        design_spring(sd.LoadTrajectory.sinusoid(2.0), act, max_winding_temperature_c=20.0, thermal=th)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(velocity_norm="bogus"), "velocity_norm must be"),
+    (dict(winding_inductance_h=float("nan")), "winding_inductance_h must be finite"),
+    (dict(winding_inductance_h=-1.0), "winding_inductance_h must be non-negative"),
+    (dict(winding_inductance_h="1e-3"), "winding_inductance_h must be a real number"),
+    (dict(power_bound_beta=0.0), "power_bound_beta must be positive"),
+    (dict(thermal="table_i"), "thermal must be a ThermalParams"),
+])
+def test_modifiers_are_checked_without_their_limit(kwargs, match):
+    """A modifier's bad value is refused even when its limit is not set (never silently unused)."""
+    with pytest.raises((TypeError, ValueError), match=match):
+        design_spring(sd.LoadTrajectory.sinusoid(2.0), sd.ActuatorParams.table_i(), **kwargs)

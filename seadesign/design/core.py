@@ -25,7 +25,7 @@ from ..parameters import ActuatorParams
 from ..springs import LinearSpring, PiecewiseLinearSpring, as_spring
 from . import convex, exact, linear, piecewise
 from .constraints import ElongationLimit, PowerBound, TorqueLimit, VelocityLimit, VoltageLimit
-from .drive_limits import CurrentLimit, InductiveVoltageLimit, RmsCurrentLimit
+from .drive_limits import CurrentLimit, InductiveVoltageLimit, RmsCurrentLimit, winding_temperature_limit
 from .errors import SolverError
 from .objectives import parse_objective
 from .problem import DesignProblem, as_tasks, compliance_bounds, resolve_breakpoints
@@ -59,7 +59,7 @@ def _power(actuator, value, power_bound_beta=None):
 
 def _voltage(actuator, value, winding_inductance_h=None):
     v = actuator.voltage_v if value is True else as_positive("max_voltage_v", value)
-    if winding_inductance_h is None or winding_inductance_h == 0:
+    if winding_inductance_h is None or as_nonnegative("winding_inductance_h", winding_inductance_h) == 0:
         return VoltageLimit(v)
     return InductiveVoltageLimit(v, as_positive("winding_inductance_h", winding_inductance_h))
 
@@ -77,6 +77,12 @@ def _rms_current(actuator, value):
 
 
 #: Keyword of :func:`design_spring` → builder of its constraint (``True`` takes the actuator's rating).
+def _temperature(actuator, value, thermal=None):
+    if value is True:
+        raise TypeError("max_winding_temperature_c must be a number [°C], got True")
+    return winding_temperature_limit(value, actuator, thermal)
+
+
 CONSTRAINT_KEYWORDS = {
     "max_power_w": _power,
     "max_velocity_rad_per_s": _velocity,
@@ -85,9 +91,10 @@ CONSTRAINT_KEYWORDS = {
     "max_voltage_v": _voltage,
     "max_current_a": _current,
     "max_rms_current_a": _rms_current,
+    "max_winding_temperature_c": _temperature,
 }
 _MODIFIERS = {"max_velocity_rad_per_s": "velocity_norm", "max_power_w": "power_bound_beta",
-              "max_voltage_v": "winding_inductance_h"}
+              "max_voltage_v": "winding_inductance_h", "max_winding_temperature_c": "thermal"}
 _KNOWN_LIMITS = frozenset(CONSTRAINT_KEYWORDS) | frozenset(_MODIFIERS.values())
 
 
@@ -101,11 +108,12 @@ def build_constraints(actuator: ActuatorParams, **limits) -> list:
     **limits
         ``max_velocity_rad_per_s``, ``velocity_norm``, ``max_elongation_rad``,
         ``max_torque_nm``, ``max_voltage_v``, ``winding_inductance_h``, ``max_power_w``,
-        ``power_bound_beta``, ``max_current_a``, ``max_rms_current_a``.
+        ``power_bound_beta``, ``max_current_a``, ``max_rms_current_a``, ``max_winding_temperature_c``, ``thermal``.
     """
     unknown = limits.keys() - _KNOWN_LIMITS
     if unknown:
         raise TypeError(f"unknown limit(s) {sorted(unknown)}; known: {sorted(CONSTRAINT_KEYWORDS)}")
+    _check_modifiers(limits)
     out = []
     for key, build in CONSTRAINT_KEYWORDS.items():
         value = limits.get(key)
@@ -117,6 +125,25 @@ def build_constraints(actuator: ActuatorParams, **limits) -> list:
                                                                              "peak" if key == "max_velocity_rad_per_s" else None)}
         out.append(build(actuator, value, **extra))
     return out
+
+
+def _check_modifiers(limits) -> None:
+    """Every modifier checked whether or not its limit is set (a bad value is never silently unused)."""
+    from ..parameters import ThermalParams
+
+    norm = limits.get("velocity_norm", "peak")
+    if norm not in ("peak", "rms", math.inf):
+        if isinstance(norm, str):
+            raise ValueError(f"velocity_norm must be 'peak', 'rms' or a number >= 1, got {norm!r}")
+        if as_float("velocity_norm", norm) < 1:
+            raise ValueError(f"velocity_norm must be 'peak', 'rms' or a number >= 1, got {norm!r}")
+    if limits.get("winding_inductance_h") is not None:
+        as_nonnegative("winding_inductance_h", limits["winding_inductance_h"])
+    if limits.get("power_bound_beta") is not None:
+        as_positive("power_bound_beta", limits["power_bound_beta"])
+    th = limits.get("thermal")
+    if th is not None and not isinstance(th, ThermalParams):
+        raise TypeError(f"thermal must be a ThermalParams, got {type(th).__name__} {th!r}")
 
 
 def _scales(compliance_tolerance) -> list:
@@ -145,6 +172,8 @@ def design_spring(
     power_bound_beta: float | None = None,
     max_current_a: float | None = None,
     max_rms_current_a=None,
+    max_winding_temperature_c: float | None = None,
+    thermal=None,
     winding_inductance_h: float | None = None,
     min_compliance_rad_per_nm: float = 0.0,
     max_compliance_rad_per_nm: float | None = None,
@@ -215,6 +244,13 @@ def design_spring(
         Thermal limit, RMS of :math:`\\tau_m/k_t` [A], Coulomb friction neglected: a convex
         2-norm (:class:`~seadesign.design.drive_limits.RmsCurrentLimit`); ``True`` uses the
         continuous current :math:`\\tau_{cont}/k_t`.
+    max_winding_temperature_c : float, optional
+        Bound on the steady winding temperature of eq. 6 [°C] with the thermal network ``thermal``:
+        exactly a bound on the RMS current
+        (:class:`~seadesign.design.drive_limits.WindingTemperatureLimit`; friction neglected for
+        ``model="convex"``, kept for ``model="true"``). The constraint table reports the temperature.
+    thermal : ThermalParams, optional
+        The winding's thermal network for ``max_winding_temperature_c``.
     winding_inductance_h : float, optional
         With ``max_voltage_v``: include :math:`L\\,di_m/dt` in the supply voltage [H], by a
         spectral derivative of the periodic current
@@ -301,6 +337,7 @@ def design_spring(
                              max_elongation_rad=max_elongation_rad, max_torque_nm=max_torque_nm,
                              max_voltage_v=max_voltage_v, max_power_w=max_power_w, power_bound_beta=power_bound_beta,
                              max_current_a=max_current_a, max_rms_current_a=max_rms_current_a,
+                             max_winding_temperature_c=max_winding_temperature_c, thermal=thermal,
                              winding_inductance_h=winding_inductance_h)
     if model not in ("convex", "true"):
         raise ValueError(f"model must be 'convex' (eq. 9, the paper's stand-in) or 'true' (eq. 8, limits with "
@@ -424,7 +461,8 @@ def _separable_applies(problem, obj, cons) -> bool:
 
 def constraint_values(spring, traj, actuator: ActuatorParams, *, max_velocity_rad_per_s=None, velocity_norm="peak",
                       max_elongation_rad=None, max_torque_nm=None, max_voltage_v=None, max_power_w=None,
-                      power_bound_beta=None, max_current_a=None, max_rms_current_a=None, winding_inductance_h=None,
+                      power_bound_beta=None, max_current_a=None, max_rms_current_a=None,
+                      max_winding_temperature_c=None, thermal=None, winding_inductance_h=None,
                       compliance_tolerance: float = 0.0) -> dict:
     """Every constraint of :func:`design_spring` evaluated on a given spring, worst task.
 
@@ -452,6 +490,10 @@ def constraint_values(spring, traj, actuator: ActuatorParams, *, max_velocity_ra
         The :math:`\\beta` of that power bound [rad/(s·N·m)]; default as for :func:`design_spring`.
     max_current_a, max_rms_current_a : float or True, optional
         Bounds on the peak and RMS motor current [A], friction neglected (as for :func:`design_spring`).
+    max_winding_temperature_c : float, optional
+        Bound on the steady winding temperature [°C] (as for :func:`design_spring`).
+    thermal : ThermalParams, optional
+        The thermal network of ``max_winding_temperature_c``.
     winding_inductance_h : float, optional
         Winding inductance [H] for the voltage bound with :math:`L\\,di/dt` (as for :func:`design_spring`).
     compliance_tolerance : float, default 0
@@ -477,6 +519,7 @@ def constraint_values(spring, traj, actuator: ActuatorParams, *, max_velocity_ra
                              max_elongation_rad=max_elongation_rad, max_torque_nm=max_torque_nm,
                              max_voltage_v=max_voltage_v, max_power_w=max_power_w, power_bound_beta=power_bound_beta,
                              max_current_a=max_current_a, max_rms_current_a=max_rms_current_a,
+                             max_winding_temperature_c=max_winding_temperature_c, thermal=thermal,
                              winding_inductance_h=winding_inductance_h)
     return {k: (v, b, bool(v <= b * (1 + FEASIBILITY_RTOL))) for k, (v, b) in
             constraint_table(problem, cons, alpha).items()}

@@ -12,6 +12,8 @@ load-dependent part of a direction-dependent gear efficiency), so the torque the
   :math:`\sqrt{\tfrac1n\sum_i i_{m,i}^2} \le I_{cont}`: a 2-norm, convex; for a linear spring
   a quadratic in :math:`\alpha`, so its feasible compliances are an interval between the roots
   (as the RMS velocity bound);
+* :class:`WindingTemperatureLimit` — the steady winding temperature of eq. 6 below
+  :math:`T_{max}`, which is exactly an RMS-current limit (below);
 * :class:`InductiveVoltageLimit` — :math:`|R_m i_m + L\,di_m/dt + k_t\dot q_m| \le V`, eq. 5
   with the winding inductance. :math:`di_m/dt` needs one derivative more than a
   :class:`~seadesign.trajectories.LoadTrajectory` carries (:math:`\dddot\tau_l`); it is the
@@ -36,7 +38,8 @@ from ..model import Affine
 from ..trajectories import spectral_derivatives
 from .constraints import Constraint, interval_affine, interval_norm
 
-__all__ = ["CurrentLimit", "RmsCurrentLimit", "InductiveVoltageLimit", "current_parts", "spectral_derivative"]
+__all__ = ["CurrentLimit", "RmsCurrentLimit", "WindingTemperatureLimit", "winding_temperature_limit",
+           "InductiveVoltageLimit", "current_parts", "spectral_derivative"]
 
 
 def current_parts(sc) -> Affine:
@@ -106,6 +109,88 @@ class RmsCurrentLimit(Constraint):
         a = alpha if sc.segment is None else alpha[sc.segment]
         y = i.offset / self.bound + cp.multiply(i.slope / self.bound, a)
         return [cp.norm(y, 2) / math.sqrt(y.shape[0]) <= 1.0]
+
+
+@dataclass(frozen=True)
+class WindingTemperatureLimit(RmsCurrentLimit):
+    r"""Steady winding temperature of eq. 6 at most :math:`T_{max}` [°C]: exactly an RMS-current limit.
+
+    ``bound`` is the equivalent RMS current [A] (:func:`winding_temperature_limit`); the
+    constraint table reports the temperature (``reported_bound`` is :math:`T_{max}`).
+
+    Notes
+    -----
+    With the winding resistance :math:`R(T) = R_{m@a}(1 + lpha_{Cu}(T - T_a))` the steady state
+    of eq. 6 under a current whose period is short against the thermal time constants
+    depends on the mean of :math:`i^2` only, and rises monotonically with it until runaway:
+
+    .. math:: T_w - T_a = rac{\overline{i^2}R_{m@a}R_{th}}{1 - lpha_{Cu}\overline{i^2}R_{m@a}R_{th}}
+              \le \Delta T \iff \overline{i^2} \le rac{\Delta T}{R_{m@a}R_{th}(1 + lpha_{Cu}\Delta T)},
+
+    :math:`R_{th} = R_{wh} + R_{ha}`, :math:`\Delta T = T_{max} - T_a`.
+    """
+
+    bound: float
+    temperature_c: float = math.inf
+    actuator: object = None
+    thermal: object = None
+    name: str = "max_winding_temperature_c"
+
+    @property
+    def reported_bound(self) -> float:
+        """The temperature limit :math:`T_{max}` [°C], as the constraint table shows it."""
+        return self.temperature_c
+
+    def temperature(self, rms_current_a: float) -> float:
+        """Steady winding temperature at an RMS current [°C] (eq. 6; inf for thermal runaway: no steady state).
+
+        Parameters
+        ----------
+        rms_current_a : float
+            RMS winding current [A].
+        """
+        from ..thermal import steady_state_temperature
+
+        try:
+            return steady_state_temperature(rms_current_a, self.actuator, self.thermal)[0]
+        except ValueError:  # no steady state: the winding heats without bound
+            return math.inf
+
+    def value(self, sc, alpha):
+        return self.temperature(RmsCurrentLimit.value(self, sc, alpha))
+
+
+def winding_temperature_limit(temperature_c: float, actuator, thermal) -> WindingTemperatureLimit:
+    r"""The RMS-current limit equivalent to a steady winding temperature :math:`T_{max}` [°C] (eq. 6).
+
+    Parameters
+    ----------
+    temperature_c : float
+        :math:`T_{max}` [°C], above the ambient temperature of ``thermal``.
+    actuator : ActuatorParams
+        Gives :math:`R_{m@a}`, the winding resistance at ambient [Ω].
+    thermal : ThermalParams
+        Gives :math:`R_{wh}, R_{ha}, lpha_{Cu}, T_a`.
+
+    Returns
+    -------
+    WindingTemperatureLimit
+        Its ``bound`` is :math:`\sqrt{\Delta T/(R_{m@a}R_{th}(1 + lpha_{Cu}\Delta T))}` [A].
+    """
+    from .._checks import as_float
+    from ..parameters import ThermalParams
+
+    if not isinstance(thermal, ThermalParams):
+        raise TypeError(f"thermal must be a ThermalParams (needed by max_winding_temperature_c), got "
+                        f"{type(thermal).__name__} {thermal!r}")
+    t_max = as_float("max_winding_temperature_c", temperature_c)
+    rise = t_max - thermal.ambient_temperature_c
+    if rise <= 0:
+        raise ValueError(f"max_winding_temperature_c must be above the ambient temperature "
+                         f"{thermal.ambient_temperature_c:g} °C, got {t_max!r}")
+    r_total = thermal.r_wh_k_per_w + thermal.r_ha_k_per_w
+    mean_sq = rise / (actuator.resistance_ohm * r_total * (1.0 + thermal.copper_coefficient_per_k * rise))
+    return WindingTemperatureLimit(bound=math.sqrt(mean_sq), temperature_c=t_max, actuator=actuator, thermal=thermal)
 
 
 @dataclass(frozen=True)

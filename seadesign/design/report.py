@@ -38,7 +38,8 @@ def constraint_table(problem, constraints, alpha) -> dict:
     alpha : ndarray
         Design vector [rad/(N·m)].
     """
-    return {con.name: (max(con.value(sc, alpha) for sc in problem.scenarios), con.bound) for con in constraints}
+    return {con.name: (max(con.value(sc, alpha) for sc in problem.scenarios), getattr(con, "reported_bound", con.bound))
+            for con in constraints}
 
 
 def violations(table: dict) -> dict:

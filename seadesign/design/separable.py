@@ -129,12 +129,12 @@ def _per_sample(con) -> bool:
 
 
 def _rms(con) -> bool:
-    return (type(con) is VelocityLimit and con.p == 2.0) or type(con) is RmsCurrentLimit
+    return (type(con) is VelocityLimit and con.p == 2.0) or isinstance(con, RmsCurrentLimit)
 
 
 def _rms_part(con, sc):
     """The per-sample quantity whose RMS ``con`` bounds: motor velocity (eq. 7) or current (eq. 1 / k_t)."""
-    return current_parts(sc) if type(con) is RmsCurrentLimit else sc.parts.velocity
+    return current_parts(sc) if isinstance(con, RmsCurrentLimit) else sc.parts.velocity
 
 
 def applies(problem, obj, cons) -> bool:

@@ -46,14 +46,15 @@ from ..model import (coulomb_level_nm, elongation_rad, motor_torque_nm, motor_ve
                      standstill_threshold_rad_per_s, supply_voltage_v)
 from .._cache import cached_on
 from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLimit
-from .drive_limits import CurrentLimit, RmsCurrentLimit
+from .drive_limits import CurrentLimit, RmsCurrentLimit, WindingTemperatureLimit
 from .errors import InfeasibleDesignError
 from .intervals import abs_affine_interval, feasible_set, minimize_pieces
 
 __all__ = ["COVERS", "covers", "solve", "limits_with_friction"]
 
 #: The constraint types this solver covers (a peak velocity norm, or the RMS of velocity).
-COVERS = (VelocityLimit, TorqueLimit, VoltageLimit, ElongationLimit, CurrentLimit, RmsCurrentLimit)
+COVERS = (VelocityLimit, TorqueLimit, VoltageLimit, ElongationLimit, CurrentLimit, RmsCurrentLimit,
+          WindingTemperatureLimit)
 
 
 def covers(objective, constraints) -> str | None:
@@ -376,6 +377,8 @@ def limits_with_friction(tasks, actuator, constraints, spring, scales=(1.0,), fa
                         i = tau / act.torque_constant_nm_per_a
                         val = float(np.sqrt(np.mean(i * i))) if isinstance(con, RmsCurrentLimit) else float(
                             np.max(np.abs(i)))
+                        if isinstance(con, WindingTemperatureLimit):
+                            val = con.temperature(val)
                 worst = max(worst, val)
-        out[con.name] = (worst, con.bound)
+        out[con.name] = (worst, getattr(con, "reported_bound", con.bound))
     return out
