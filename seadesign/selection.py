@@ -213,7 +213,7 @@ def select_drives(tasks, catalogue=None, *, weights=None, manufacturers=None, vo
                   output_efficiency: float = 1.0, limits=PAIR_LIMITS,
                   max_elongation_rad=None, max_winding_temperature_c=None, ambient_temperature_c: float = 25.0,
                   allow_estimated_inertia: bool = True, top: int = 10, direction_dependent: bool = False,
-                  progress: bool = True, n_threads: int = 2) -> DriveSelection:
+                  nonlinear_segments: int | None = None, progress: bool = True, n_threads: int = 2) -> DriveSelection:
     r"""Co-select motor, gearbox and linear series spring over every compatible pair of the catalogues.
 
     Parameters
@@ -253,6 +253,9 @@ def select_drives(tasks, catalogue=None, *, weights=None, manufacturers=None, vo
     direction_dependent : bool, default False
         In ``ranking``, also the exact design with the gearbox efficiency direction-dependent
         (:meth:`~seadesign.parameters.ActuatorParams.with_gear_efficiency`), its eq. 8 energy.
+    nonlinear_segments : int, optional
+        In ``ranking``, also the optimal nonlinear (piecewise-linear, eq. 10) series spring of that many
+        torque segments for each candidate, same limits (``energy_eq9_nonlinear_j``).
     progress : bool, default True
         A tqdm bar.
     n_threads : int, default 2
@@ -279,6 +282,8 @@ def select_drives(tasks, catalogue=None, *, weights=None, manufacturers=None, vo
     if bad:
         raise ValueError(f"limits must be a subset of {PAIR_LIMITS}, got {sorted(bad)!r}")
     top = as_int("top", top, minimum=0)
+    if nonlinear_segments is not None:
+        nonlinear_segments = as_int("nonlinear_segments", nonlinear_segments, minimum=2)
     progress = as_bool("progress", progress)
     direction_dependent = as_bool("direction_dependent", direction_dependent)
     as_nonnegative("coulomb_friction_nm", coulomb_friction_nm)
@@ -338,7 +343,7 @@ def select_drives(tasks, catalogue=None, *, weights=None, manufacturers=None, vo
     pi = pi.sort_values("reflected_inertia_kg_m2")
     cand = list(dict.fromkeys(list(best.index[:top]) + list(pm.index) + list(pi.index)))
     ranking = _verify(cat, table, cand, task_list, limits, max_elongation_rad, dict(coulomb_friction_nm=coulomb_friction_nm,
-                      **stage), res["rms_current_limit_a"], direction_dependent)
+                      **stage), res["rms_current_limit_a"], direction_dependent, nonlinear_segments)
     t_ver = time.perf_counter()
     elapsed = {"pair_arrays": t_load - t0, "batch_search": t_solve - t_load, "verification": t_ver - t_solve,
                "total": t_ver - t0}
@@ -354,7 +359,8 @@ def _tasks(tasks, weights):
         raise type(exc)(msg.replace("traj must", "tasks must", 1) if msg.startswith("traj") else f"tasks: {msg}") from None
 
 
-def _verify(cat, table, rows, tasks, limits, max_elongation_rad, model_kw, irms_limits, direction_dependent):
+def _verify(cat, table, rows, tasks, limits, max_elongation_rad, model_kw, irms_limits, direction_dependent,
+            nonlinear_segments=None):
     """Each candidate designed again with design_spring (same limits): compliances agree, eq. 8 and friction kept."""
     import pandas as pd
 
@@ -398,6 +404,9 @@ def _verify(cat, table, rows, tasks, limits, max_elongation_rad, model_kw, irms_
         if direction_dependent:
             dd = design_spring(tasks, act.with_gear_efficiency(float(row["efficiency"]), True), **kw)
             entry["energy_eq8_direction_dependent_j"] = dd.energy_exact_j / wsum
+        if nonlinear_segments is not None:  # a nonlinear spring can only do better at the same pair and limits
+            dn = design_spring(tasks, act, segments=nonlinear_segments, **kw)
+            entry["energy_eq9_nonlinear_j"] = dn.energy_convex_j / wsum
         if true_model:  # the exact eq. 8 design (friction and the gear's direction kept in the limits too)
             act_t = act.with_gear_efficiency(float(row["efficiency"]), True) if direction_dependent else act
             try:

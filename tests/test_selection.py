@@ -199,3 +199,25 @@ def test_bad_arguments_are_named(cat):
 def test_pareto_mask_ties_and_nan():
     assert list(pareto_mask([1, 2, 3, 2, 1], [3, 2, 1, 3, 3])) == [True, True, True, False, True]
     assert list(pareto_mask([1, np.nan], [1, 0])) == [True, False]
+
+
+def test_nonlinear_and_direction_dependent_columns(cat):
+    s = select_drives(TASKS, cat, progress=False, top=3, nonlinear_segments=6, direction_dependent=True,
+                      max_elongation_rad=ELONG, **STAGE)
+    r = s.ranking
+    assert len(r) >= 3
+    # a nonlinear spring is the linear one when its segments are equal: never worse (solver tolerance 1e-9)
+    assert (r["energy_eq9_nonlinear_j"] <= r["energy_eq9_j"] * (1 + 1e-9) + 1e-12).all()
+    w = r.iloc[0]
+    act = drive_actuator(cat, w["motor"], w["gearbox"], direction_dependent=True, **STAGE)
+    assert act.gear_load_coulomb_fraction == pytest.approx(0.5 * (1 / act_eta(cat, w) - act_eta(cat, w)), rel=1e-12)
+    kw = drive_limits(cat, w["motor"], w["gearbox"], max_elongation_rad=ELONG)
+    assert design_spring(TASKS, act, **kw).energy_exact_j == pytest.approx(w["energy_eq8_direction_dependent_j"],
+                                                                           rel=1e-12)
+    with pytest.raises(ValueError, match="nonlinear_segments"):
+        select_drives(TASKS, cat, progress=False, nonlinear_segments=1)
+
+
+def act_eta(cat, w):
+    """The pair's efficiency: the gearbox's rated one times the belt's."""
+    return cat.gearboxes[w["gearbox"]].efficiency * 0.95
