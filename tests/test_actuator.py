@@ -10,7 +10,7 @@ from seadesign import actuator as sel_mod
 from seadesign.actuator import design_actuator, pareto_mask
 from seadesign.data import gait
 from seadesign.design import InfeasibleDesignError, constraint_values, design_spring
-from seadesign.design.drive_limits import spectral_derivative
+from seadesign.design.drive_limits import bandwidth_harmonic, spectral_derivative
 from seadesign.energy import (approximation_gap, energy_convex, energy_convex_curve, energy_exact, energy_no_regen)
 from seadesign.model import motor_current_a, motor_torque_nm, motor_velocity_rad_per_s, supply_voltage_v
 from seadesign.motors import load_catalogue
@@ -170,7 +170,8 @@ def test_inductive_voltage_limit(act):
     L = 1e-3
     alpha = 0.004
     i = motor_current_a(WALK, act, alpha, friction=False)
-    v = supply_voltage_v(WALK, act, alpha, friction=False) + L * spectral_derivative(i, WALK.dt_s)
+    v = supply_voltage_v(WALK, act, alpha, friction=False) + L * spectral_derivative(i, WALK.dt_s,
+                                                                      bandwidth_harmonic(WALK))
     vals = constraint_values(alpha, WALK, act, max_voltage_v=100.0, winding_inductance_h=L)
     assert vals["max_voltage_v (with L di/dt)"][0] == pytest.approx(float(np.max(np.abs(v))), rel=1e-9)
     bound = 0.9 * vals["max_voltage_v (with L di/dt)"][0]

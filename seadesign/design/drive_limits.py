@@ -39,7 +39,7 @@ from ..trajectories import spectral_derivatives
 from .constraints import Constraint, interval_affine, interval_norm
 
 __all__ = ["CurrentLimit", "RmsCurrentLimit", "WindingTemperatureLimit", "winding_temperature_limit",
-           "InductiveVoltageLimit", "current_parts", "spectral_derivative"]
+           "InductiveVoltageLimit", "current_parts", "spectral_derivative", "bandwidth_harmonic", "BANDWIDTH_TAIL"]
 
 
 def current_parts(sc) -> Affine:
@@ -54,7 +54,48 @@ def current_parts(sc) -> Affine:
     return Affine(sc.parts.torque.offset / kt, sc.parts.torque.slope / kt)
 
 
-def spectral_derivative(x, dt_s: float) -> np.ndarray:
+#: Fraction of a load channel's (mean-free) spectral energy left above the cut-off of :func:`bandwidth_harmonic`.
+BANDWIDTH_TAIL = 1e-6
+
+
+def bandwidth_harmonic(traj) -> int:
+    r"""The trajectory's bandwidth as a harmonic: the cut-off of the inductive voltage's :math:`di_m/dt`.
+
+    The smallest harmonic :math:`K` above which both the load torque and the load position hold
+    less than ``BANDWIDTH_TAIL`` (1e-6) of their spectral energy (mean removed). A derivative over
+    every harmonic to Nyquist amplifies a log's flat noise floor in proportion to the harmonic
+    (a gait table's torque above harmonic ~25, say); cut at the signal's own bandwidth,
+    :math:`L\,di/dt` agrees with central differences in time on such data, and is exact on a
+    band-limited trajectory (e.g. the paper's sinusoids, :math:`K = 1`). Cached on the trajectory.
+
+    Parameters
+    ----------
+    traj : LoadTrajectory
+        The load.
+
+    Returns
+    -------
+    int
+        :math:`K \ge 1`.
+    """
+    from .._cache import cached_on
+
+    def make():
+        k = 1
+        for x in (traj.torque_nm, traj.position_rad):
+            power = np.abs(np.fft.rfft(x - np.mean(x))) ** 2
+            total = float(np.sum(power[1:]))
+            if total == 0.0:
+                continue
+            tail = np.cumsum(power[::-1])[::-1] / total  # tail[j]: energy in harmonics >= j
+            above = np.flatnonzero(tail[1:] >= BANDWIDTH_TAIL)  # harmonics j >= 1 with a tail still over it
+            k = max(k, int(above[-1]) + 1 if above.size else 1)
+        return k
+
+    return cached_on(traj, "_bandwidth_harmonic", make)
+
+
+def spectral_derivative(x, dt_s: float, max_harmonic: int | None = None) -> np.ndarray:
     """Time derivative of a periodic sample sequence (one whole period) by the FFT [unit/s].
 
     Parameters
@@ -63,11 +104,13 @@ def spectral_derivative(x, dt_s: float) -> np.ndarray:
         Samples of one period (first sample not repeated); a trailing axis broadcasts.
     dt_s : float
         Sample period [s].
+    max_harmonic : int, optional
+        Keep harmonics ``0 … max_harmonic`` only (:func:`bandwidth_harmonic`); all by default.
     """
     x = np.asarray(x, dtype=float)
     if x.ndim == 1:
-        return spectral_derivatives(x, dt_s)[1]
-    return np.stack([spectral_derivatives(x[:, k], dt_s)[1] for k in range(x.shape[1])], axis=1)
+        return spectral_derivatives(x, dt_s, max_harmonic)[1]
+    return np.stack([spectral_derivatives(x[:, k], dt_s, max_harmonic)[1] for k in range(x.shape[1])], axis=1)
 
 
 @dataclass(frozen=True)
@@ -198,7 +241,8 @@ class InductiveVoltageLimit(Constraint):
     r"""Supply voltage with the winding inductance, :math:`|R_m i_m + L\,di_m/dt + k_t\dot q_m| \le V` [V].
 
     Coulomb friction neglected; :math:`di_m/dt` is the spectral derivative of the periodic
-    affine current (module docstring), so the voltage is affine in the compliances.
+    affine current (module docstring) up to the trajectory's bandwidth
+    (:func:`bandwidth_harmonic`), so the voltage is affine in the compliances.
     """
 
     bound: float
@@ -209,12 +253,13 @@ class InductiveVoltageLimit(Constraint):
         if not sc.traj.periodic:
             raise ValueError("winding_inductance_h needs a periodic trajectory (di/dt is a spectral derivative)")
         i = current_parts(sc)
-        return spectral_derivative(i.offset, sc.traj.dt_s), i
+        return spectral_derivative(i.offset, sc.traj.dt_s, bandwidth_harmonic(sc.traj)), i
 
     def _voltage(self, sc, alpha):
         a = sc.at_samples(alpha)
         d_off, i = self._derivatives(sc)
-        di = d_off + spectral_derivative(i.slope * np.broadcast_to(a, i.slope.shape), sc.traj.dt_s)
+        di = d_off + spectral_derivative(i.slope * np.broadcast_to(a, i.slope.shape), sc.traj.dt_s,
+                                         bandwidth_harmonic(sc.traj))
         return sc.parts.voltage.at(a) + self.inductance_h * di
 
     def value(self, sc, alpha):
@@ -226,7 +271,8 @@ class InductiveVoltageLimit(Constraint):
         d_off, i = self._derivatives(sc)
         v = sc.parts.voltage
         return Affine(v.offset + self.inductance_h * d_off,
-                      v.slope + self.inductance_h * spectral_derivative(i.slope, sc.traj.dt_s))
+                      v.slope + self.inductance_h * spectral_derivative(i.slope, sc.traj.dt_s,
+                                                                        bandwidth_harmonic(sc.traj)))
 
     def interval(self, sc):
         part = self.sample_bounds(sc)
@@ -241,7 +287,7 @@ class InductiveVoltageLimit(Constraint):
             return Constraint.cvxpy(self, sc, alpha)
         n = sc.traj.n_samples
         d_off, i = self._derivatives(sc)
-        D = spectral_derivative(np.eye(n), sc.traj.dt_s)  # column k: derivative of the k-th unit sample
+        D = spectral_derivative(np.eye(n), sc.traj.dt_s, bandwidth_harmonic(sc.traj))  # column k: of unit sample k
         onehot = np.zeros((n, alpha.shape[0]))
         onehot[np.arange(n), sc.segment] = 1.0
         v = sc.parts.voltage
