@@ -317,3 +317,26 @@ def test_modifiers_are_checked_without_their_limit(kwargs, match):
     """A modifier's bad value is refused even when its limit is not set (never silently unused)."""
     with pytest.raises((TypeError, ValueError), match=match):
         design_spring(sd.LoadTrajectory.sinusoid(2.0), sd.ActuatorParams.table_i(), **kwargs)
+
+
+def test_gear_sweep_on_the_true_model_matches_design_spring_per_ratio():
+    from seadesign.design.batch import design_gear_ratios
+
+    rng = np.random.default_rng(9)
+    traj = spring_like(rng, n=150)
+    act = sd.ActuatorParams.table_i().with_gear_efficiency(0.8, direction_dependent=True)
+    ratios = np.array([10.0, 30.0, 60.0, 120.0])
+    limits = dict(max_velocity_rad_per_s=True, max_voltage_v=24.0)
+    sweep = design_gear_ratios(traj, act, ratios, model="true", **limits)
+    assert sweep.feasible.sum() >= 2  # the check below compares designs, not only refusals
+    for k, g in enumerate(ratios):
+        a = act.replace(gear_ratio=float(g))
+        try:
+            d = design_spring(traj, a, model="true", **limits)
+        except InfeasibleDesignError:
+            assert not sweep.feasible[k]
+            continue
+        assert sweep.feasible[k]
+        assert sweep.compliance_rad_per_nm[k] == d.compliance_rad_per_nm
+        assert sweep.energy_exact_j[k] == pytest.approx(float(reference(traj, a, np.array([d.compliance_rad_per_nm]))
+                                                            ["energy"][0]), rel=1e-9)

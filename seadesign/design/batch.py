@@ -94,7 +94,7 @@ def _interval_columns(slope, offset, bound):
 def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=None, max_velocity_rad_per_s=None,
                        max_elongation_rad=None, max_torque_nm=None, max_voltage_v=None, max_current_a=None,
                        min_compliance_rad_per_nm: float = 0.0, max_compliance_rad_per_nm=None, segments: int = 1,
-                       breakpoints_nm=None) -> BatchDesigns:
+                       breakpoints_nm=None, model: str = "convex") -> BatchDesigns:
     """The energy-optimal linear spring (eq. 9) at every gear ratio at once, vectorised over the ratios.
 
     Gives, column by column, what :func:`~seadesign.design.design_spring` gives
@@ -123,6 +123,11 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
         :mod:`~seadesign.design.separable` for the ratios whose elongation limit binds.
     breakpoints_nm : array_like, optional
         The segments' torque breakpoints [N·m] (default: equal widths over the torque range and zero).
+    model : {"convex", "true"}, default "convex"
+        ``"true"``: eq. 8 with every limit with friction kept, the exact design of
+        :mod:`~seadesign.design.true_model` at each ratio (linear springs; a direction-dependent gear
+        efficiency is allowed), each checked by the model's kernels. Not vectorised over the ratios:
+        a ratio costs about one :func:`~seadesign.design.design_spring` call.
 
     Returns
     -------
@@ -133,6 +138,15 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
     r = np.array(as_array("gear_ratios", gear_ratios, max_abs=MAX_MAGNITUDE))
     if np.any(r <= 0):
         raise ValueError(f"gear_ratios must be positive, got {gear_ratios!r}")
+    if model not in ("convex", "true"):
+        raise ValueError(f"model must be 'convex' or 'true', got {model!r}")
+    if model == "true":
+        limits = dict(max_velocity_rad_per_s=max_velocity_rad_per_s, max_elongation_rad=max_elongation_rad,
+                      max_torque_nm=max_torque_nm, max_voltage_v=max_voltage_v, max_current_a=max_current_a)
+        if as_int("segments", segments, minimum=1) != 1 or breakpoints_nm is not None:
+            raise ValueError("design_gear_ratios(model='true') designs linear springs (segments=1)")
+        return _true_model(as_tasks(traj, weights), actuator, r, limits, *compliance_bounds(
+            min_compliance_rad_per_nm, max_compliance_rad_per_nm))
     if actuator.gear_load_coulomb_fraction:
         raise ValueError("design_gear_ratios: a direction-dependent gear efficiency (gear_load_coulomb_fraction > 0) "
                          "is not vectorised; use design_spring per ratio")
@@ -213,6 +227,52 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
     states = [(tr, wt, parts, xf, np.abs(xf) * max(abs(float(tr.torque_nm.min())), abs(float(tr.torque_nm.max()))))
               for tr, wt, parts in per_task]
     return _checked(states, cons, actuator, r, feasible, conflicts, x, e9, np.zeros(K, dtype=bool))
+
+
+def _true_model(tasks, actuator, r, limits, lower, upper) -> BatchDesigns:
+    """``model="true"``: the exact eq. 8 design with friction-kept limits at each ratio, checked by the kernels."""
+    from ..energy import energy_convex
+    from ..model import _eq5, _motor_state
+    from . import true_model
+    from .problem import DesignProblem
+
+    K = r.size
+    out = {k: np.full(K, np.nan) for k in ("x", "e9", "e8", "v", "t", "u", "p")}
+    feasible = np.zeros(K, dtype=bool)
+    conflicts, active = [], []
+    for k, g in enumerate(r):
+        act = actuator.replace(gear_ratio=float(g))
+        cons = build_constraints(act, **limits)
+        try:
+            x, _ = true_model.solve(DesignProblem(tasks, act, 1, None, [1.0], "sum"), cons, lower, upper)
+        except InfeasibleDesignError as exc:
+            conflicts.append(tuple(exc.conflicts))
+            active.append(())
+            continue
+        table = true_model.limits_with_friction(tasks, act, cons, x)
+        if not all(v <= b * (1 + FEASIBILITY_RTOL) for v, b in table.values()):
+            raise SolverError(f"design_gear_ratios: the true-model optimum at gear ratio {g:g} violates a limit "
+                              "with friction kept", "infeasible_result")
+        feasible[k] = True
+        conflicts.append(())
+        active.append(tuple(n for n, (v, b) in table.items() if v >= b * (1 - 1e-6)))
+        e8 = e9 = 0.0
+        peaks = dict(v=0.0, t=0.0, u=0.0, p=0.0)
+        km2 = act.motor_constant_nm_per_sqrt_w ** 2
+        for t in tasks:
+            dq, tau = _motor_state(t.trajectory, act, x, True)  # eqs. 7 and 1 with the Coulomb sign, once
+            power = _power(tau, dq, km2)
+            e8 += t.weight * t.trajectory.dt_s * float(power.sum())
+            e9 += t.weight * energy_convex(t.trajectory, act, x)
+            peaks = dict(v=max(peaks["v"], float(np.abs(dq).max())), t=max(peaks["t"], float(np.abs(tau).max())),
+                         u=max(peaks["u"], float(np.abs(_eq5(tau, dq, act.torque_constant_nm_per_a,
+                                                             act.resistance_ohm)).max())),
+                         p=max(peaks["p"], float(power.max())))
+        out["x"][k], out["e9"][k], out["e8"][k] = x, e9, e8
+        for key in "vtup":
+            out[key][k] = peaks[key]
+    return BatchDesigns(r, feasible, conflicts, out["x"], out["e9"], out["e8"], out["v"], out["t"], out["u"], out["p"],
+                        active)
 
 
 def _column_dot(u, v):
