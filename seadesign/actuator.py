@@ -16,10 +16,10 @@ Energy per cycle
     same minimiser.
 
 The size axis
-    No record of the catalogue publishes a motor mass (``data/motors/README.md``), so the Pareto
-    front is drawn against a *published* quantity, by default the continuous torque [N·m] (a
-    larger motor has more); ``size="rotor_inertia_kg_m2"`` or, once masses are published,
-    ``"mass_kg"`` may be chosen. Nothing is estimated.
+    The Pareto front is drawn against a *published* quantity, by default the continuous torque
+    [N·m] (a larger motor has more); ``size="rotor_inertia_kg_m2"`` or ``"mass_kg"`` (published by
+    some records of ``data/motors/``, not by the five first ones) may be chosen. Nothing is
+    estimated. For motor and gearbox masses from real catalogues, see :mod:`seadesign.selection`.
 
 Hour-long winding temperature
     For the best candidate of each motor with a thermal model
@@ -56,8 +56,8 @@ __all__ = ["design_actuator", "Selection", "LIMITS", "SIZE_MEASURES", "pareto_ma
 LIMITS = ("velocity", "voltage", "rms_current", "current")
 #: Published motor quantities usable as the Pareto front's size axis, with their labels.
 SIZE_MEASURES = {
-    "continuous_torque_nm": "continuous torque [N·m] (published; no motor mass is published)",
-    "rotor_inertia_kg_m2": "rotor inertia [kg·m²] (published; no motor mass is published)",
+    "continuous_torque_nm": "continuous torque [N·m] (published)",
+    "rotor_inertia_kg_m2": "rotor inertia [kg·m²] (published)",
     "mass_kg": "motor mass [kg]",
 }
 #: Candidates above which the sweep runs in parallel (joblib) when ``n_jobs`` allows.
