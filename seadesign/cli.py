@@ -225,7 +225,13 @@ def _spec(selection, **options):
 
 
 def main(argv=None) -> int:
-    """Entry point of ``python -m seadesign`` and the ``seadesign`` script."""
+    """Entry point of ``python -m seadesign`` and the ``seadesign`` script; returns the exit status (0, or 2 on an error).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Command-line arguments (default: ``sys.argv[1:]``).
+    """
     from .parameters import read_mapping_file
 
     parser = argparse.ArgumentParser(prog="python -m seadesign",

@@ -76,8 +76,7 @@ class SchemaError(ValueError):
     """A log or CSV does not match the expected schema."""
 
 
-#: The sub-package that holds the shipped data (the repository's top-level ``data/`` folder).
-DATA_PACKAGE = "seadesign._data"
+DATA_PACKAGE = "seadesign._data"  #: the sub-package of the shipped data (the repository's ``data/`` folder)
 
 
 def data_root() -> Path:
@@ -87,12 +86,10 @@ def data_root() -> Path:
     without ``__init__.py``: the folder is then read from its mapping (or, in a checkout, taken from beside
     the package) and registered, so that ``importlib.resources.files("seadesign._data")`` works everywhere.
     """
-    module = sys.modules.get(DATA_PACKAGE)
-    if module is None:
-        try:
-            module = importlib.import_module(DATA_PACKAGE)
-        except ModuleNotFoundError:
-            module = _register_data_package()
+    try:
+        module = sys.modules.get(DATA_PACKAGE) or importlib.import_module(DATA_PACKAGE)
+    except ModuleNotFoundError:
+        module = _register_data_package()
     folders = [Path(p) for p in getattr(module, "__path__", ()) if Path(p).is_dir()]
     if not folders:
         raise FileNotFoundError(f"the package data ({DATA_PACKAGE}) are not installed; reinstall seadesign")
@@ -112,26 +109,29 @@ def _register_data_package():
     candidates = [Path(m[DATA_PACKAGE]) for m in mappings if isinstance(m, dict) and DATA_PACKAGE in m]
     candidates.append(Path(__file__).resolve().parents[1] / "data")  # a checkout on sys.path
     for folder in (c for c in candidates if c.is_dir()):
-        loader = FolderLoader()
-        loader.folder = folder
+        (loader := FolderLoader()).folder = folder
         spec = importlib.util.spec_from_loader(DATA_PACKAGE, loader, is_package=True)
         spec.submodule_search_locations = [str(folder)]
         return sys.modules.setdefault(DATA_PACKAGE, importlib.util.module_from_spec(spec))
-    raise FileNotFoundError(f"the package data ({DATA_PACKAGE}) are not installed; looked in "
-                            f"{[str(c) for c in candidates]}; reinstall seadesign")
+    raise FileNotFoundError(f"the package data ({DATA_PACKAGE}) are not in {[str(c) for c in candidates]}; reinstall")
 
 
 def data_path(*parts: str) -> Path:
-    """A file or folder of the shipped data, e.g. ``data_path("gait", "walk_Winter.csv")`` (:func:`data_root`)."""
-    bad = [p for p in parts if not isinstance(p, str) or not p or Path(p).is_absolute() or ".." in Path(p).parts]
-    if bad:
-        raise ValueError(f"parts must be relative names inside the data folder, got {bad!r}")
+    """A file or folder of the shipped data, e.g. ``data_path("gait", "walk_Winter.csv")`` (:func:`data_root`).
+
+    Parameters
+    ----------
+    *parts : str
+        Relative path components inside the data folder.
+    """
+    if any(not isinstance(p, str) or not p or Path(p).is_absolute() or ".." in Path(p).parts for p in parts):
+        raise ValueError(f"parts must be relative names inside the data folder, got {parts!r}")
     return data_root().joinpath(*parts)
 
 
 def bench_dir() -> Path:
     """The shipped simulated data set, ``data/bench`` (:func:`data_root`)."""
-    return data_root() / "bench"
+    return data_path("bench")
 
 
 def load_manifest(folder=None) -> dict:

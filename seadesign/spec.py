@@ -68,9 +68,14 @@ class SpecSheet:
     def to_dict(self) -> dict:
         """A deep copy of the sheet as plain Python objects."""
         return json.loads(self.to_json())
-
     def to_json(self, indent: int = 2) -> str:
-        """The sheet as JSON (non-finite numbers as null)."""
+        """The sheet as JSON (non-finite numbers as null).
+
+        Parameters
+        ----------
+        indent : int, default 2
+            Spaces per indentation level.
+        """
         return json.dumps(_jsonable(self.data), indent=indent, ensure_ascii=False, allow_nan=False)
 
     def to_csv(self) -> str:
@@ -78,16 +83,12 @@ class SpecSheet:
         buf = io.StringIO()
         w = csv.writer(buf, lineterminator="\n")
         w.writerow(["section", "item", "quantity", "value", "unit"])
-        for row in _rows(self.data):
-            w.writerow(row)
+        w.writerows(_rows(self.data))
         return buf.getvalue()
 
     def to_markdown(self) -> str:
         """The sheet as a Markdown page."""
         return _markdown(self.data)
-
-    def __str__(self) -> str:
-        return self.to_markdown()
 
     def figure(self, path=None):
         """Torque–deflection curve and the motor's speed–torque plane (matplotlib); saved to ``path`` if given.
