@@ -568,7 +568,8 @@ def gait_trajectory(path, joint: str = "knee", body_mass_kg: float = 70.0, deriv
     cols = [f"{joint}_{s}" for s in GAIT_SUFFIXES]
     missing = [c for c in cols if c not in df.columns]
     if missing:
-        raise SchemaError(f"{path.name}: missing gait column(s) {missing}; expected {cols}")
+        raise SchemaError(f"{path.name}: missing gait column(s) {missing}; expected {cols}; found {list(df.columns)[:20]}"
+                          " (other names, delimiter or decimal comma? read it with seadesign.importer.import_gait)")
     if len(df) < 8:
         raise SchemaError(f"{path.name}: only {len(df)} data rows")
     for c in cols:
@@ -579,9 +580,8 @@ def gait_trajectory(path, joint: str = "knee", body_mass_kg: float = 70.0, deriv
             raise SchemaError(f"{path.name}: column {c!r} has a non-finite, non-numeric or huge (above "
                               f"{MAX_MAGNITUDE:g}) value at line {i + 2} (data row {i}): {df[c].iloc[i]!r}")
     g = {s: df[f"{joint}_{s}"].to_numpy(dtype=float) for s in GAIT_SUFFIXES}
-    check_body_mass(m, stacklevel=3)  # unit mistakes: warnings naming the likely cause
-    check_gait_columns(g["time"], g["position"], g["torque"], velocity_rad_per_s=g["velocity"],
-                       where=f"{path.name} ({joint}_* columns)", stacklevel=3)
+    check_body_mass(m, stacklevel=3)  # unit mistakes: warnings naming the likely cause (and the file checks)
+    check_gait_columns(*(g[k] for k in ("time", "position", "torque", "velocity")), where=path.name, stacklevel=3)
     peak = max(float(np.max(np.abs(g[s]))) for s in ("torque", "torqueFirstDerivative", "torqueSecondDerivative"))
     if m * peak > MAX_MAGNITUDE:
         raise ValueError(f"body_mass_kg={m!r} scales the torques of {path.name} (peak {peak:g} per kg) above "

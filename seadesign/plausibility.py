@@ -196,7 +196,7 @@ def count_cycles(x, k: int | None = None) -> int:
     return k if norm > 0 and float(np.dot(a, b)) / norm > 0.8 else 1
 
 
-def check_gait_columns(time_s, position_rad, torque, *, velocity_rad_per_s=None, per_kg: bool = True,
+def check_gait_columns(time_s, position_rad, torque, velocity_rad_per_s=None, *, per_kg: bool = True,
                        body_mass_kg=None, where: str = "", warn: bool = True, stacklevel: int = 2) -> list:
     """File checks of one joint's gait columns (in the units the reader assumed).
 

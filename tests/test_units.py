@@ -164,3 +164,43 @@ def test_table_i_and_packaged_data_are_plausible(actuator):
         tr = _walk()
         assert check_gait_columns(tr.time_s, tr.position_rad, tr.torque_nm / 70,
                                   velocity_rad_per_s=tr.velocity_rad_per_s) == []
+
+
+# ---------------------------------------------------------------- the same mistakes in a gait file (gait_trajectory)
+
+def _rewritten(tmp_path, change):
+    import pandas as pd
+
+    df = pd.read_csv(sdata.gait_dir() / "walk_Winter.csv")
+    path = tmp_path / "mine.csv"
+    change(df).to_csv(path, index=False)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        sdata.gait_trajectory(path, "knee", 70.0)
+    return [str(w.message) for w in caught if issubclass(w.category, PlausibilityWarning)]
+
+
+def _period(df):
+    return 300 * df["knee_time"].iloc[1]
+
+
+@pytest.mark.parametrize("change, expected", [
+    (lambda d: d.assign(knee_position=np.degrees(d["knee_position"])), "degrees?"),
+    (lambda d: d.assign(knee_torque=70 * d["knee_torque"]), "already in N·m"),
+    (lambda d: d.assign(knee_time=100 * d["knee_time"] / _period(d)), "percent of the cycle"),
+    (lambda d: __import__("pandas").concat([d, d.assign(knee_time=d["knee_time"] + _period(d))], ignore_index=True),
+     "hold 2 cycles"),
+], ids=["degrees", "torque in N·m", "time in percent", "two cycles"])
+def test_gait_file_mistakes_warn(tmp_path, change, expected):
+    msgs = _rewritten(tmp_path, change)
+    assert any(expected in m for m in msgs), msgs
+
+
+def test_gait_file_other_columns_lists_them(tmp_path):
+    import pandas as pd
+
+    df = pd.read_csv(sdata.gait_dir() / "walk_Winter.csv").rename(columns={"knee_position": "Knee angle"})
+    path = tmp_path / "mine.csv"
+    df.to_csv(path, index=False)
+    with pytest.raises(sdata.SchemaError, match=r"found \[.*'Knee angle'.*import_gait"):
+        sdata.gait_trajectory(path, "knee", 70.0)
