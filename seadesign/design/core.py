@@ -425,18 +425,16 @@ def _design_true(tasks, actuator, obj, cons, segments, breakpoints, scales, aggr
     problem = DesignProblem(tasks, actuator, 1, None, scales, "sum")
     x, value = true_model.solve(problem, cons, lower, upper)
     elapsed = time.perf_counter() - t0
-    table = true_model.limits_with_friction(tasks, actuator, cons, float(x), scales)  # the kernels, not the solver's sums
+    # the model's kernels, not the solver's sums: every limit with friction kept and eq. 8 at the design
+    weights = [sc.weight for sc in problem.scenarios]
+    table, kernel, scale = true_model.evaluate_with_friction(tasks, actuator, cons, float(x), scales, weights=weights)
     _check_returned(table, x, x, lower, upper, "exact (true model)")
-    spring = LinearSpring._trusted(float(x))
-    design = SpringDesign(spring, obj.labels, value, table, "exact", "piecewise-quadratic (eq. 8)", "optimal", elapsed,
-                          tasks, actuator, None if problem.flat else True, constraint_list=cons, scales=scales,
-                          model="true")
-    kernel = sum(sc.weight * design.energy_at_scale(sc) for sc in problem.scenarios)
-    scale = sum(sc.weight * design.energy_magnitude_at_scale(sc) for sc in problem.scenarios)
     if not abs(kernel - value) <= 1e-9 * scale + 1e-300:
         raise SolverError(f"the true-model solver's energy {value!r} J differs from eq. 8 evaluated by the model "
                           f"{kernel!r} J", "inconsistent")
-    design.objective_value = float(kernel)
+    design = SpringDesign(LinearSpring._trusted(float(x)), obj.labels, kernel, table, "exact",
+                          "piecewise-quadratic (eq. 8)", "optimal", elapsed, tasks, actuator,
+                          None if problem.flat else True, constraint_list=cons, scales=scales, model="true")
     return design
 
 

@@ -14,8 +14,8 @@ from functools import cached_property
 
 import numpy as np
 
-from ..energy import _eq8, energy_convex, energy_exact
-from ..model import _eq5, _motor_state, _power, electrical_power_w, elongation_rad
+from ..energy import _eq8, energy_convex
+from ..model import _eq5, _motor_state, _power, elongation_rad
 from ..springs import LinearSpring
 
 __all__ = ["SpringDesign", "FEASIBILITY_RTOL", "constraint_table", "violations"]
@@ -130,27 +130,6 @@ class SpringDesign:
     def feasible_with_friction(self) -> bool:
         """Whether every limit holds with friction kept (to ``FEASIBILITY_RTOL``): what the hardware must survive."""
         return all(v <= b * (1 + FEASIBILITY_RTOL) for v, b in self.limits_with_friction.values())
-
-    def energy_at_scale(self, sc) -> float:
-        """Eq. 8 of one scenario's task at its tolerance scale of this design [J] (by the model's kernels).
-
-        Parameters
-        ----------
-        sc : Scenario
-            A task at a tolerance scale (:class:`~seadesign.design.problem.Scenario`).
-        """
-        return energy_exact(sc.traj, sc.actuator, _scaled(self.spring, sc.scale))
-
-    def energy_magnitude_at_scale(self, sc) -> float:
-        """``Δt Σ|i v|`` of one scenario at this design [J]: the size against which eq. 8's rounding is judged.
-
-        Parameters
-        ----------
-        sc : Scenario
-            A task at a tolerance scale (:class:`~seadesign.design.problem.Scenario`).
-        """
-        p = electrical_power_w(sc.traj, sc.actuator, _scaled(self.spring, sc.scale), friction=True)
-        return float(sc.traj.dt_s * np.sum(np.abs(p)))
 
     def __repr__(self) -> str:
         return f"SpringDesign({self.summary()})"

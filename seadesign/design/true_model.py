@@ -42,8 +42,7 @@ import math
 
 import numpy as np
 
-from ..model import (coulomb_level_nm, elongation_rad, motor_torque_nm, motor_velocity_rad_per_s,
-                     standstill_threshold_rad_per_s, supply_voltage_v)
+from ..model import coulomb_level_nm, elongation_rad, standstill_threshold_rad_per_s
 from .._cache import cached_on
 from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLimit
 from .drive_limits import CurrentLimit, RmsCurrentLimit, WindingTemperatureLimit
@@ -349,36 +348,69 @@ def limits_with_friction(tasks, actuator, constraints, spring, scales=(1.0,), fa
         ``name -> (value, bound)`` for limits without a friction-kept form here (the power bound,
         the voltage with inductance): their entry is taken from it.
     """
+    return evaluate_with_friction(tasks, actuator, constraints, spring, scales, fallback)[0]
+
+
+def evaluate_with_friction(tasks, actuator, constraints, spring, scales=(1.0,), fallback=None, weights=None):
+    r"""The limits with friction kept, eq. 8 and its magnitude, from one evaluation of eqs. 7 and 1 per scenario.
+
+    Parameters
+    ----------
+    tasks, actuator, constraints, spring, scales, fallback
+        As for :func:`limits_with_friction`.
+    weights : sequence of float, optional
+        Weight of each (task, scale) scenario in eq. 8, in the order tasks × scales (default:
+        the task's weight shared between its scales).
+
+    Returns
+    -------
+    limits : dict
+        As :func:`limits_with_friction`.
+    energy_j : float
+        Eq. 8, weighted [J].
+    magnitude_j : float
+        :math:`\Delta t\sum|i_m v_s|`, weighted [J]: the size against which eq. 8's rounding is judged.
+    """
+    from ..model import _eq5, _motor_state, _power
     from .report import _scaled
 
-    out = {}
-    for con in constraints:
-        if not isinstance(con, COVERS):
-            if fallback is not None and con.name in fallback:
-                out[con.name] = tuple(fallback[con.name])
-            continue
-        worst = -math.inf
-        for t in tasks:
-            tr, act = t.trajectory, t.actuator or actuator
-            for s in scales:
-                sp = _scaled(spring, s)
+    worst = {con.name: -math.inf for con in constraints if isinstance(con, COVERS)}
+    energy = magnitude = 0.0
+    j = 0
+    for t in tasks:
+        tr, act = t.trajectory, t.actuator or actuator
+        kt = act.torque_constant_nm_per_a
+        for s in scales:
+            w = t.weight / len(scales) if weights is None else weights[j]
+            j += 1
+            sp = _scaled(spring, s)
+            dq, tau = _motor_state(tr, act, sp, True)  # eqs. 7 and 1 with the Coulomb sign, once
+            power = _power(tau, dq, act.motor_constant_nm_per_sqrt_w ** 2)
+            energy += w * tr.dt_s * float(np.sum(power))
+            magnitude += w * tr.dt_s * float(np.sum(np.abs(power)))
+            for con in constraints:
+                if not isinstance(con, COVERS):
+                    continue
                 if isinstance(con, VelocityLimit):
-                    v = np.abs(motor_velocity_rad_per_s(tr, act, sp))
+                    v = np.abs(dq)
                     val = float(v.max()) if con.p == math.inf else float(np.mean(v ** con.p) ** (1.0 / con.p))
                 elif isinstance(con, ElongationLimit):
                     val = float(np.max(np.abs(elongation_rad(tr, sp))))
                 elif isinstance(con, VoltageLimit):
-                    val = float(np.max(np.abs(supply_voltage_v(tr, act, sp, friction=True))))
-                else:
-                    tau = motor_torque_nm(tr, act, sp, friction=True)
-                    if isinstance(con, TorqueLimit):
-                        val = float(np.max(np.abs(tau)))
-                    else:
-                        i = tau / act.torque_constant_nm_per_a
-                        val = float(np.sqrt(np.mean(i * i))) if isinstance(con, RmsCurrentLimit) else float(
-                            np.max(np.abs(i)))
-                        if isinstance(con, WindingTemperatureLimit):
-                            val = con.temperature(val)
-                worst = max(worst, val)
-        out[con.name] = (worst, getattr(con, "reported_bound", con.bound))
-    return out
+                    val = float(np.max(np.abs(_eq5(tau, dq, kt, act.resistance_ohm))))
+                elif isinstance(con, TorqueLimit):
+                    val = float(np.max(np.abs(tau)))
+                elif isinstance(con, RmsCurrentLimit):
+                    val = float(np.sqrt(np.mean(tau * tau))) / kt
+                    if isinstance(con, WindingTemperatureLimit):
+                        val = con.temperature(val)
+                else:  # the peak current
+                    val = float(np.max(np.abs(tau))) / kt
+                worst[con.name] = max(worst[con.name], val)
+    out = {}
+    for con in constraints:
+        if isinstance(con, COVERS):
+            out[con.name] = (worst[con.name], getattr(con, "reported_bound", con.bound))
+        elif fallback is not None and con.name in fallback:
+            out[con.name] = tuple(fallback[con.name])
+    return out, energy, magnitude
