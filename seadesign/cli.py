@@ -91,8 +91,13 @@ def _limits(p) -> dict:
 def _check_output(out, force: bool) -> Path:
     from .book.runner import _refuse_protected
 
+    from .data import data_root
+
     path = Path(out).expanduser().resolve()
     _refuse_protected("--out", path)
+    root = data_root().resolve()  # the installed data (site-packages/seadesign/_data in a wheel)
+    if path == root or root in path.parents:
+        raise ValueError(f"--out: {str(path)!r} is inside the package data {root}; choose a folder elsewhere")
     if path.exists() and not path.is_dir():
         raise FileExistsError(f"--out {str(path)!r} is an existing file, not a folder")
     if path.exists() and any(path.iterdir()) and not force:
