@@ -152,16 +152,36 @@ def hour_winding_temperature_c(m: Motor, act: ActuatorParams, rms_current_a: flo
     float
         The winding temperature, ``inf`` when eq. 6 runs away (the copper coefficient makes the
         loss grow faster than the network sheds it), NaN when the motor has no thermal model.
-    """
-    from .thermal import winding_temperature_constant_current
 
+    Raises
+    ------
+    TypeError, ValueError
+        Naming ``m``, ``act``, ``rms_current_a`` (finite, non-negative), ``duration_s`` (finite,
+        positive) or ``ambient_temperature_c`` (a temperature): a bad argument is refused, never
+        answered with a sentinel.
+    """
+    from .motors import MissingThermalDataError
+    from .thermal import ThermalRunawayError, winding_temperature_constant_current
+
+    # every argument checked first, so that each sentinel means one thing: NaN only "no thermal data",
+    # inf only "thermal runaway"
+    if not isinstance(m, Motor):
+        raise TypeError(f"m must be a Motor, got {type(m).__name__}")
+    if not isinstance(act, ActuatorParams):
+        raise TypeError(f"act must be an ActuatorParams, got {type(act).__name__}")
+    rms_current_a = as_nonnegative("rms_current_a", rms_current_a)
+    duration_s = as_positive("duration_s", duration_s)
+    ambient_temperature_c = as_float("ambient_temperature_c", ambient_temperature_c)
+    if not ABSOLUTE_ZERO_C < ambient_temperature_c < MODEL_CEILING_C:
+        raise ValueError(f"ambient_temperature_c must be a temperature in ({ABSOLUTE_ZERO_C}, {MODEL_CEILING_C}) °C, "
+                         f"got {ambient_temperature_c!r}")
     try:
         th = thermal_from_motor(m, ambient_temperature_c=ambient_temperature_c)
-    except ValueError:
+    except MissingThermalDataError:
         return float("nan")
     try:
         res = winding_temperature_constant_current(rms_current_a, duration_s, act, th, n_points=61)
-    except ValueError:
+    except ThermalRunawayError:
         return float("inf")
     return float(res.winding_c[-1])
 

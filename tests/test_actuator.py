@@ -365,3 +365,28 @@ def test_pareto_mask_against_pairwise_dominance():
         np.isfinite(a[j]) and a[j] <= a[i] and b[j] <= b[i] and (a[j] < a[i] or b[j] < b[i]) for j in range(60))
         for i in range(60)])
     np.testing.assert_array_equal(pareto_mask(a, b), ref)
+
+
+# ----------------------------------------------------------------------------- sentinels that mean one thing
+@pytest.mark.parametrize("kw, name", [({"rms_current_a": -1.0}, "rms_current_a"), ({"rms_current_a": np.nan}, "rms_current_a"),
+                                      ({"rms_current_a": np.inf}, "rms_current_a"), ({"duration_s": 0.0}, "duration_s"),
+                                      ({"duration_s": -5.0}, "duration_s"), ({"duration_s": np.nan}, "duration_s"),
+                                      ({"ambient_temperature_c": np.nan}, "ambient_temperature_c"),
+                                      ({"ambient_temperature_c": -300.0}, "ambient_temperature_c")])
+def test_hour_winding_temperature_refuses_bad_input(act, kw, name):
+    m = CAT["tmotor_u8_kv100_table_i"]
+    args = {"rms_current_a": 3.0, "duration_s": 3600.0, "ambient_temperature_c": 25.0, **kw}
+    with pytest.raises((TypeError, ValueError), match=name):
+        sel_mod.hour_winding_temperature_c(m, act, **args)
+
+
+def test_hour_winding_temperature_sentinels(act):
+    from seadesign.thermal import runaway_current_a
+    from seadesign.motors import thermal_from_motor
+
+    u8 = CAT["tmotor_u8_kv100_table_i"]
+    assert np.isnan(sel_mod.hour_winding_temperature_c(CAT["maxon_ec45flat_70w_36v"], act, 1.0))  # no thermal data
+    i_run = runaway_current_a(act, thermal_from_motor(u8))
+    assert sel_mod.hour_winding_temperature_c(u8, act, 1.5 * i_run) == np.inf  # runaway
+    t = sel_mod.hour_winding_temperature_c(u8, act, 3.0)
+    assert 25.0 < t < 25.0 + 9.0 * 0.279 * (1.1 + 3.5) * 1.1  # below the steady rise with R at 10 % above ambient's
