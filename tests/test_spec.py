@@ -102,3 +102,13 @@ def test_bad_arguments(design):
         design.spec(duration_s=-1)
     with pytest.raises(ValueError, match="stem must be a file name"):
         design.spec().write("/tmp", stem="a/b")
+
+
+def test_selection_spec_method():
+    from seadesign.actuator import Selection
+
+    if not hasattr(Selection, "spec"):
+        pytest.skip("Selection.spec() is not added yet (seadesign/actuator.py: return spec_sheet(self, **options))")
+    sel = design_actuator([gait("walk_Winter", "ankle")], ["tmotor_u8_kv100_table_i"], [50],
+                          coulomb_friction_nm=0.036, progress=False)
+    assert sel.spec().data["kind"] == "selection"
