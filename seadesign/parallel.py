@@ -209,7 +209,10 @@ def design_with_parallel_spring(traj, actuator: ActuatorParams, parallel_stiffne
     """
     import pandas as pd
 
-    grid = as_array("parallel_stiffnesses_nm_per_rad", np.atleast_1d(parallel_stiffnesses_nm_per_rad))
+    k_grid = parallel_stiffnesses_nm_per_rad
+    # one number is a grid of one; anything else is checked as given (np.atleast_1d of a ragged list would raise
+    # numpy's unnamed "inhomogeneous shape")
+    grid = as_array("parallel_stiffnesses_nm_per_rad", [k_grid] if np.isscalar(k_grid) else k_grid)
     rows, best = [], None
     for k in grid:
         tasks = parallel_tasks(traj, float(k), weights)

@@ -56,8 +56,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import seadesign as sd
-from seadesign import (atlas, baselines, data, design, energy, friction, model, motors, parameters, springs, tasks,
-                       testbed, thermal, trajectories)
+from seadesign import (atlas, baselines, data, design, energy, friction, model, motors, parallel, parameters, springs,
+                       tasks, testbed, thermal, trajectories)
 from seadesign.book import runner
 from seadesign.design import batch
 from seadesign.design import FEASIBILITY_RTOL, InfeasibleDesignError, SolverError, constraint_values, design_spring
@@ -2069,6 +2069,258 @@ def test_h_energy(c, traj, fn):
 
     classify("energy", f"hyp {fn}({traj}, {_bad_label(c)})", getattr(energy, fn), tr, ACT, c, names=("spring", "compliance"),
              check=chk)
+
+
+# ----------------------------------------------------------------------------------------------- round 2: independent answers
+# Each case below has an expected answer computed without the code under test: an analytic optimum, a brute-force
+# grid of eq. 9 written out in tests/test_r2_reference.py, the matrix exponential of eq. 6, or a documented bound.
+from test_r2_reference import _ref_thermal, ref_energy_convex  # noqa: E402 - the second implementation
+
+
+def _k_star(f, a_q, a_tau, act):
+    """Analytic parallel optimum for a rigid series path and an in-phase sinusoid: A_tau/A_q + eta I_m r^2 w^2.
+
+    With alpha = 0 the motor velocity r q̇_l does not depend on k_p; eq. 9 is then
+    sum (I_m r q̈ + b_m r q̇ - (tau - k q)/(r eta))^2/km^2 + terms constant or vanishing in k (k q q̇ sums to
+    0 over a cycle); the sin part vanishes at k = A_tau/A_q + eta I_m r^2 w^2, the cos part does not depend on k.
+    """
+    return a_tau / a_q + act.gear_efficiency * act.inertia_kg_m2 * act.gear_ratio**2 * (2 * np.pi * f) ** 2
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=list(HealthCheck))
+@given(f=st.sampled_from([0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0]), a_q=st.floats(0.05, 1.0), a_tau=st.floats(0.0, 50.0), r=st.floats(5.0, 100.0),
+       eta=st.floats(0.5, 1.0))
+def test_h_parallel_analytic_optimum(f, a_q, a_tau, r, eta):
+    tr = LoadTrajectory.sinusoid(f, position_amplitude_rad=a_q, torque_amplitude_nm=a_tau)
+    act = ACT.replace(gear_ratio=r).with_gear_efficiency(eta)
+    want = _k_star(f, a_q, a_tau, act)
+
+    def eq9(k):  # the reference eq. 9 of the series path
+        return ref_energy_convex(LoadTrajectory(
+            tr.time_s, tr.position_rad, tr.velocity_rad_per_s, tr.acceleration_rad_per_s2, tr.torque_nm - k * tr.position_rad,
+            tr.torque_rate_nm_per_s - k * tr.velocity_rad_per_s, tr.torque_accel_nm_per_s2 - k * tr.acceleration_rad_per_s2,
+            periodic=True), act, 0.0)
+
+    def check(k):
+        # A minimum found from function values is located to sqrt(eps |E| / E'') only: where eq. 9 is flat
+        # (a small k* against large constant terms, e.g. 0.0148 N·m/rad for r = 5, eta = 0.5) that is ~1e-6 of k*.
+        # So: within 1e-6 of the analytic k*, or indistinguishable from it in eq. 9 (8 ulps of the energy).
+        e_k, e_star = eq9(k), eq9(want)
+        _assert(close(k, want, 1e-6, 1e-9) or e_k <= e_star + 8 * np.finfo(float).eps * abs(e_star),
+                f"k = {k!r}, analytic {want!r}; eq. 9 {e_k!r} vs {e_star!r}")
+
+    classify("parallel", f"optimal_parallel_stiffness(f={f:.3g}, A_q={a_q!r}, A_tau={a_tau!r}, r={r!r}, "
+             f"eta={eta!r})", parallel.optimal_parallel_stiffness, tr, act, 0.0, valid=True, check=check)
+
+
+def test_parallel_table():
+    m = "parallel"
+    sin2 = SIN2
+    for bad, nm in [(None, "bounds_nm_per_rad"), ((0.0,), "bounds_nm_per_rad"), ((NAN, None), "bounds_nm_per_rad"),
+                    ((5.0, 1.0), "bounds_nm_per_rad"), (("0", None), "bounds_nm_per_rad")]:
+        classify(m, f"optimal_parallel_stiffness(bounds={bad!r})", parallel.optimal_parallel_stiffness, sin2, ACT, 0.0,
+                 bounds_nm_per_rad=bad, names=nm, check=REFUSE)
+    for args, nm in [((None, ACT), "traj"), ((sin2, None), "actuator"), ((sin2, ACT, NAN), "spring"),
+                     ((sin2, ACT, -0.01), "spring")]:
+        classify(m, f"optimal_parallel_stiffness{tuple(_bad_label(a) for a in args)}",
+                 parallel.optimal_parallel_stiffness, *args, names=(nm, "compliance", "tasks"), check=REFUSE)
+    want = _k_star(2.0, float(np.max(np.abs(sin2.position_rad))), float(np.max(np.abs(sin2.torque_nm))), ACT)
+    classify(m, "optimal_parallel_stiffness(sin2) = 172.374", parallel.optimal_parallel_stiffness, sin2, ACT, 0.0,
+             valid=True, check=lambda k: _assert(close(k, want, 1e-6) and abs(want - 172.374) < 1e-3, (k, want)))
+    # a finite upper bound below the optimum: the bound
+    classify(m, "optimal_parallel_stiffness(bounds=(0, 100))", parallel.optimal_parallel_stiffness, sin2, ACT, 0.0,
+             bounds_nm_per_rad=(0.0, 100.0), valid=True, check=lambda k: _assert(close(k, 100.0, 1e-9), k))
+    # the joint never moves: every k_p gives the same energy, the lower bound is returned
+    still = traj_from(np.zeros(N), 3 * np.sin(2 * np.pi * TT))
+    classify(m, "optimal_parallel_stiffness(joint at rest)", parallel.optimal_parallel_stiffness, still, ACT, 0.0,
+             valid=True, check=lambda k: _assert(k == 0.0, k))
+    # a linear series spring: against a brute-force grid of eq. 9 written out (reference implementation)
+    tr = traj_from(0.3 * np.sin(2 * np.pi * TT), 8 * np.sin(2 * np.pi * TT + 0.4))
+
+    def series(k):
+        return LoadTrajectory(tr.time_s, tr.position_rad, tr.velocity_rad_per_s, tr.acceleration_rad_per_s2,
+                              tr.torque_nm - k * tr.position_rad, tr.torque_rate_nm_per_s - k * tr.velocity_rad_per_s,
+                              tr.torque_accel_nm_per_s2 - k * tr.acceleration_rad_per_s2, periodic=True)
+
+    grid = np.linspace(0.0, 200.0, 2001)
+    e = np.array([ref_energy_convex(series(k), ACT, 0.004) for k in grid])
+    classify(m, "optimal_parallel_stiffness(alpha 0.004) vs grid", parallel.optimal_parallel_stiffness, tr, ACT,
+             0.004, valid=True, check=lambda k: _assert(ref_energy_convex(series(k), ACT, 0.004) <= e.min() + 1e-12
+                                                        and abs(k - grid[e.argmin()]) <= grid[1], (k, grid[e.argmin()])))
+    # with a (nearly) rigid series spring eq. 9 is convex in k_p with its minimum at 172.374: the best grid point
+    classify(m, "design_with_parallel_spring(rigid series, grid [0, 100, 172.374, 250])",
+             parallel.design_with_parallel_spring, sin2, ACT, [0.0, 100.0, 172.374, 250.0],
+             max_compliance_rad_per_nm=1e-15, valid=True, raw=True,
+             check=lambda d: _assert(d.parallel_stiffness_nm_per_rad == 172.374, d.table))
+    for g in [[], [NAN], "1", None, [[1.0, 2.0], [3.0]]]:
+        classify(m, f"design_with_parallel_spring({_bad_label(g)})", parallel.design_with_parallel_spring, sin2, ACT, g,
+                 names="parallel_stiffnesses_nm_per_rad", check=REFUSE)
+
+
+@settings(max_examples=80, deadline=None, suppress_health_check=list(HealthCheck))
+@given(eta=st.one_of(st.floats(0.3, 1.0), st.sampled_from([1.0, 0.5])), dd=st.booleans(),
+       alpha=st.floats(0.0, 0.02), seed=st.integers(0, 50))
+def test_h_efficiency_against_the_reference(eta, dd, alpha, seed):
+    from test_r2_reference import _harmonic_traj
+
+    tr = _harmonic_traj(n=96, seed=seed)
+    act = ACT.with_gear_efficiency(eta, direction_dependent=dd)
+    want = ref_energy_convex(tr, act, alpha)
+    classify("efficiency", f"energy_convex(eta={eta:.3g}, dd={dd}, alpha={alpha:.3g}, seed={seed})",
+             energy.energy_convex, tr, act, alpha, valid=True,
+             check=lambda e: _assert(close(e, want, 1e-9, 1e-12), f"{e!r} != reference {want!r}"))
+
+
+def test_efficiency_table():
+    m = "efficiency"
+    for v in [0.0, -0.5, 1.2, NAN, INF, "0.9", None, True]:
+        classify(m, f"with_gear_efficiency({v!r})", ACT.with_gear_efficiency, v, names="efficiency", check=REFUSE)
+    classify(m, "with_gear_efficiency(0.9, 'yes')", ACT.with_gear_efficiency, 0.9, "yes", names="direction_dependent",
+             check=REFUSE)
+    # the direction-dependent model: eta driving, 1/eta back-driven is eta_bar plus c_l|tau|/r (documented identity)
+    for eta in (0.5, 0.8, 1.0):
+        classify(m, f"with_gear_efficiency({eta}, direction_dependent=True)", ACT.with_gear_efficiency, eta, True,
+                 valid=True, check=lambda a, eta=eta: _assert(
+                     close(1 / a.gear_efficiency, 0.5 * (eta + 1 / eta), 1e-12)
+                     and close(a.gear_load_coulomb_fraction, 0.5 * (1 / eta - eta), 1e-12, 1e-15), a))
+    # the runner's gear_efficiency: (0, 1]
+    for v, ok in [(1.0, True), (0.3, True), (1.0 + 1e-9, False), (1.2, False), (1.5, False), (0.0, False), (NAN, False)]:
+        classify(m, f"runner gear_efficiency={v!r}", runner.validate_parameters, False, gear_efficiency=v,
+                 valid=ok, check=(lambda p, v=v: _assert(p.gear_efficiency == v, p)) if ok else REFUSE)
+
+
+@settings(max_examples=50, deadline=None, suppress_health_check=list(HealthCheck))
+@given(cur=st.lists(st.floats(0.0, 9.0), min_size=2, max_size=6), steps=st.lists(st.floats(0.5, 2000.0), min_size=5,
+                                                                                       max_size=5))
+def test_h_thermal_against_the_matrix_exponential(cur, steps):
+    n = len(cur)
+    t = np.concatenate([[0.0], np.cumsum(steps[: n - 1])])
+    i = np.array(cur)
+    # stay below runaway (the closed form has no steady state there; runaway is its own error, tested apart)
+    i = np.minimum(i, 0.9 * thermal.runaway_current_a(ACT, THERM))
+    ref = _ref_thermal(t, i, ACT, THERM) + THERM.ambient_temperature_c
+    if np.max(ref[:, 0]) > thermal.MODEL_CEILING_C:
+        classify("thermal", f"winding_temperature(above the ceiling {cur})", thermal.winding_temperature, t, i, ACT,
+                 THERM, names=("current_a", "runaway"), check=REFUSE)
+        return
+    classify("thermal", f"winding_temperature({cur}, {steps})", thermal.winding_temperature, t, i, ACT, THERM,
+             valid=True, check=lambda r: (np.testing.assert_allclose(r.winding_c, ref[:, 0], rtol=1e-9, atol=1e-9),
+                                          np.testing.assert_allclose(r.housing_c, ref[:, 1], rtol=1e-9, atol=1e-9)))
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=list(HealthCheck))
+@given(kv_rpm=st.floats(100.0, 170.0), name=st.one_of(st.just("ok"), st.sampled_from([None, ["a", "b"], 3, "", True])))
+def test_h_motor_loader(kv_rpm, name):
+    import tempfile
+
+    import yaml
+
+    raw = yaml.safe_load((motors.catalogue_dir() / "maxon_ec45flat_30w_36v.yaml").read_text(encoding="utf-8"))
+    kv = kv_rpm * 2 * np.pi / 60
+    raw["values"]["speed_constant_rad_per_s_per_v"] = {"value": kv, "published": f"{kv_rpm!r} rpm/V",
+                                                       "source": "maxon_2012"}
+    raw["values"].pop("no_load_speed_rad_per_s")
+    raw["not_published"]["no_load_speed_rad_per_s"] = "removed by the fuzz case"
+    if name != "ok":
+        raw["name"] = name
+    product = raw["values"]["torque_constant_nm_per_a"]["value"] * kv
+    ok = name == "ok" and abs(product - 1) <= motors.KT_KV_TOLERANCE * (1 - 1e-9)
+    edge = abs(abs(product - 1) - motors.KT_KV_TOLERANCE) < 1e-9  # rounding at the tolerance: either answer
+    with tempfile.TemporaryDirectory() as d:
+        p = Path(d) / "fuzz_motor.yaml"
+        p.write_text(yaml.safe_dump(raw, allow_unicode=True, sort_keys=False), encoding="utf-8")
+        label = f"load_motor_file(kt*kv={product:.4f}, name={name!r})"
+        if edge:
+            return
+        if ok:
+            classify("motors", label, motors.load_motor_file, p, valid=True,
+                     check=lambda mo: _assert(close(mo.speed_constant_rad_per_s_per_v, kv, 1e-12), mo))
+        else:
+            classify("motors", label, motors.load_motor_file, p, names=("fuzz_motor.yaml",),
+                     check=REFUSE)
+
+
+def test_motors_round2_table(tmp_path):
+    import yaml
+
+    m = "motors"
+    base = yaml.safe_load((motors.catalogue_dir() / "maxon_ec45flat_30w_36v.yaml").read_text(encoding="utf-8"))
+    cases = {
+        "name null": lambda r: r.__setitem__("name", None),
+        "manufacturer list": lambda r: r.__setitem__("manufacturer", ["a", "b"]),
+        "model number": lambda r: r.__setitem__("model", 3),
+        "part_number list": lambda r: r.__setitem__("part_number", ["1", "2"]),
+        "1e200 V": lambda r: r["values"].__setitem__("nominal_voltage_v", {"value": 1e200, "published": "1e200 V",
+                                                                           "source": "maxon_2012"}),
+        "reason null": lambda r: r["not_published"].__setitem__("mass_kg", None),
+    }
+    for label, edit in cases.items():
+        raw = yaml.safe_load(yaml.safe_dump(base))
+        edit(raw)
+        p = tmp_path / f"case_{len(label)}.yaml"
+        p.write_text(yaml.safe_dump(raw, allow_unicode=True, sort_keys=False), encoding="utf-8")
+        classify(m, f"load_motor_file({label})", motors.load_motor_file, p, names=(p.name,), check=REFUSE)
+    mo = motors.motor("maxon_ec45flat_30w_36v")
+    for v in [NAN, -300.0, "25", None]:
+        classify(m, f"thermal_from_motor(ambient={v!r})", motors.thermal_from_motor, mo, ambient_temperature_c=v,
+                 names="ambient_temperature_c", check=REFUSE)
+    th = motors.thermal_from_motor(mo)
+    # derived capacitances: C_w = tau_w / R_wh, C_h = tau_m / R_ha (documented)
+    classify(m, "thermal_from_motor(maxon 30 W) capacitances", lambda: th, valid=True, check=lambda t: _assert(
+        close(t.c_wa_j_per_k, 11.5 / 3.96, 1e-12) and close(t.c_ha_j_per_k, 251.0 / 5.7, 1e-12), t))
+
+
+def test_atlas_round2_table():
+    m = "atlas"
+    act0 = ACT.replace(coulomb_nm=0.0)
+    for tr, a, lab in [(ALL_ZERO, act0, "all zero, no Coulomb"), (ALL_ZERO, ACT, "all zero"),
+                       (ZERO_TORQUE, ACT, "zero torque")]:
+        classify(m, f"design_cell({lab}) saving", atlas.design_cell, tr, a, LIMITS, THERM, valid=True, raw=True,
+                 check=lambda row, tr=tr, a=a: _assert(
+                     close(row["rigid_j"], ref_energy_convex(tr, a, 0.0), 1e-9, 1e-12) and row["saving_pct"] == 0.0,
+                     row))
+        classify(m, f"nonlinear_gain({lab})", atlas.nonlinear_gain, tr, a, LIMITS, valid=True, raw=True,
+                 check=lambda g: _assert(g["saving_j"] == 0.0 and g["saving_pct"] == 0.0, g))
+    classify(m, "derivative_comparison(constant torque)", atlas.derivative_comparison, {("c", "knee"): CONSTANT},
+             {("c", "knee"): CONSTANT}, ACT, valid=True, raw=True,
+             check=lambda df: _assert(df.difference_pct.iloc[0] == 0.0 and df.torque_rate_rms_diff_pct.iloc[0] == 0.0,
+                                      df.T))
+    # the unconstrained optimum of a cell against a brute-force grid of the reference eq. 9
+    grid = np.linspace(0.0, 0.03, 3001)
+    e = np.array([ref_energy_convex(SIN1, ACT, a) for a in grid])
+    classify(m, "design_cell(sin1) unconstrained vs grid", atlas.design_cell, SIN1, ACT, LIMITS, THERM, valid=True,
+             raw=True, check=lambda row: _assert(
+                 ref_energy_convex(SIN1, ACT, row["unconstrained_mrad_per_nm"] * 1e-3) <= e.min() + 1e-12
+                 and abs(row["unconstrained_mrad_per_nm"] * 1e-3 - grid[e.argmin()]) <= grid[1], row))
+    for lim in [None, [1, 2], "paper"]:
+        for fn, args in [(atlas.design_cell, (SIN2, ACT, lim, THERM)), (atlas.nonlinear_gain, (SIN2, ACT, lim))]:
+            classify(m, f"{fn.__name__}(limits={lim!r})", fn, *args, names="limits", check=REFUSE)
+    for d in [0.0, -5.0, NAN, "1"]:
+        classify(m, f"hour_temperature_c(duration_s={d!r})", atlas.hour_temperature_c, SIN2, ACT, 0.0, THERM,
+                 duration_s=d, names="duration_s", check=REFUSE)
+
+
+#: The runner's documented integer maxima (seadesign.book.runner.INTEGER_MAXIMUM), written out independently.
+RUNNER_INT_MAX = {"segments": 1000, "n_compliances": 100_000, "sweep_points": 1000, "gear_ratio_points": 1000,
+                  "parallel_stiffness_points": 1000, "monte_carlo_draws": 10**7}
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=list(HealthCheck))
+@given(key=st.sampled_from(sorted(RUNNER_INT_MAX)),
+       v=st.one_of(st.integers(-5, 10**13), st.sampled_from([NAN, INF, 2.5, 1e300, "3", None, True])))
+def test_h_runner_integer_ranges(key, v):
+    ok = isinstance(v, int) and not isinstance(v, bool) and 1 <= v <= RUNNER_INT_MAX[key]
+    classify("runner", f"validate_parameters({key}={v!r})", runner.validate_parameters, False, **{key: v},
+             valid=ok, names=key, check=(lambda p: _assert(getattr(p, key) == v, p)) if ok else REFUSE)
+
+
+def test_cli_runner_round2(tmp_path, stub_papermill):
+    for key, v in [("n_compliances", 10**12), ("segments", 10**8), ("segments", ".nan"), ("gear_efficiency", 1.2)]:
+        p = tmp_path / f"{key}.yml"
+        p.write_text(f"01_modeling:\n  {key}: {v}\n" if key == "n_compliances" else f"04_optimization:\n  {key}: {v}\n"
+                     if key == "segments" else f"08_actuator:\n  {key}: {v}\n")
+        classify("runner", f"runner CLI {key}={v}", _cli, runner.main, [str(p), "--out", str(tmp_path / "o")],
+                 tmp_path / "o", names=(key,), check=REFUSE)
 
 
 # ----------------------------------------------------------------------------------------------- summary
