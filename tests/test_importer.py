@@ -234,3 +234,14 @@ def test_packaged_files_raise_no_plausibility_warning():
             for joint in ("knee", "ankle"):
                 gait(name, joint, MASS)
                 gait(name, joint, MASS, derivatives="spectral")
+
+
+def test_packaged_layout_found_by_name():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", sd.OpenCycleWarning)
+        imp = import_gait(gait_dir() / "run_Novacheck.csv", "ankle", body_mass_kg=MASS)
+        ref = gait("run_Novacheck", "ankle", MASS, derivatives="spectral")
+    assert imp.columns == {"time": "ankle_time", "position": "ankle_position", "torque": "ankle_torque",
+                           "velocity": "ankle_velocity"}
+    assert imp.findings == () and not imp.dropped_end_point
+    np.testing.assert_array_equal(imp.trajectory.torque_accel_nm_per_s2, ref.torque_accel_nm_per_s2)
