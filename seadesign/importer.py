@@ -234,8 +234,8 @@ def _numeric(df, col, where):
     return v
 
 
-def _split(t, share, n):
-    """Start indices of the cycles and whether each ends with a duplicated end point."""
+def _split(t, n):
+    """Bounds of the monotonic stretches of the time column (a restart begins a new cycle)."""
     if t is None:
         return [0, n]
     resets = np.flatnonzero(np.diff(t) <= 0) + 1
@@ -341,7 +341,7 @@ def import_gait(source, joint: str | None = None, *, columns: dict | None = None
     if t_raw is None and stride is None:
         raise TypeError(f"{where}: no time column (found {list(df.columns)}): give columns={{'time': ...}}, or "
                         "stride_time_s or cadence_steps_per_min for uniformly sampled rows")
-    bounds = _split(t_raw, share, len(df))
+    bounds = _split(t_raw, len(df))
     pieces, dropped = [], False
     for a, b in zip(bounds[:-1], bounds[1:]):
         t_piece = None if t_raw is None else t_raw[a:b]
