@@ -141,8 +141,20 @@ def _rows(p: dict, idx):
 
 
 def _quad(u, G, v):
-    """``u_p^T G v_p`` per row ``p`` (rows of ``(C, 5)`` arrays)."""
-    return ((u @ G) * v).sum(axis=1)
+    """``u_p^T G v_p`` per row ``p`` (rows of ``(C, 5)`` arrays), over the columns that are not all zero.
+
+    The rows of eqs. 1, 5 and 7 use two or three of the five channels, so the form is a handful of
+    column products weighted by entries of ``G`` (a ``(C, 5) @ (5, 5)`` product is slower at these shapes).
+    """
+    iu = np.flatnonzero(np.any(u != 0, axis=0))
+    iv = iu if v is u else np.flatnonzero(np.any(v != 0, axis=0))
+    out = np.zeros(u.shape[0])
+    for i in iu:
+        ui = u[:, i]
+        for j in iv:
+            if G[i, j] != 0:
+                out += G[i, j] * (ui * v[:, j])
+    return out
 
 
 def _quadratic_interval(A, B, C):
