@@ -79,16 +79,23 @@ def test_thermal_from_motor_missing_data_is_its_own_error():
         motors.thermal_from_motor(bare)
 
 
-@pytest.mark.xfail(strict=True, reason="seadesign/actuator.py (not this change's file) still maps every ValueError "
-                   "to NaN/inf: it must catch motors.MissingThermalDataError (NaN) and "
-                   "thermal.ThermalRunawayError (inf) only")
-def test_actuator_hour_winding_temperature_refuses_bad_input():
+@pytest.mark.parametrize("kw, name", [({"rms_current_a": -1.0}, "rms_current_a"),
+                                      ({"rms_current_a": float("nan")}, "rms_current_a"),
+                                      ({"rms_current_a": float("inf")}, "rms_current_a"),
+                                      ({"duration_s": 0.0}, "duration_s"), ({"duration_s": -5.0}, "duration_s"),
+                                      ({"duration_s": float("nan")}, "duration_s"),
+                                      ({"ambient_temperature_c": float("nan")}, "ambient_temperature_c"),
+                                      ({"ambient_temperature_c": -300.0}, "ambient_temperature_c")])
+def test_actuator_hour_winding_temperature_refuses_bad_input(kw, name):
+    """inf means runaway and NaN means no thermal data, nothing else (uses the two error classes of this change)."""
     from seadesign.actuator import hour_winding_temperature_c
 
     m = motors.motor(MAXON)
     act = motors.actuator_from_motor(m, 50.0, coulomb_friction_nm=0.0, max_velocity_rad_per_s="no_load")
-    with pytest.raises(ValueError, match="current"):
-        hour_winding_temperature_c(m, act, -1.0)
+    args = {"rms_current_a": 1.0, "duration_s": 3600.0, **kw}
+    with pytest.raises(ValueError, match=name):
+        hour_winding_temperature_c(m, act, args.pop("rms_current_a"), **args)
+    assert math.isfinite(hour_winding_temperature_c(m, act, 1.0))
 
 
 def test_pareto_mask_refuses_none():
