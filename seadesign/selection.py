@@ -55,6 +55,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .design.problem import as_tasks
+from .design.report import FEASIBILITY_RTOL
 from .pairs import PAIR_LIMITS, pair_arrays, solve_pairs
 
 __all__ = ["select_drives", "DriveSelection", "pair_arrays", "solve_pairs", "pareto_mask", "PAIR_LIMITS",
@@ -401,6 +402,12 @@ def _verify(cat, table, rows, tasks, limits, max_elongation_rad, model_kw, irms_
                  "batch_binding": row["binding"], "voltage_limit_v": kw.get("max_voltage_v", math.nan),
                  "speed_limit_rad_per_s": kw.get("max_velocity_rad_per_s", math.nan),
                  "rms_current_a": row["rms_current_a"], "winding_steady_c": row["winding_steady_c"], **fr}
+        # the peak limits with Coulomb friction kept (the design states them without): met or not, shown
+        tol = 1 + FEASIBILITY_RTOL
+        entry["peak_limits_met_with_friction"] = bool(
+            fr["peak_velocity_friction"] <= kw.get("max_velocity_rad_per_s", math.inf) * tol
+            and fr["peak_voltage_friction"] <= kw.get("max_voltage_v", math.inf) * tol
+            and fr["peak_torque_friction"] <= kw.get("max_torque_nm", math.inf) * tol)
         if direction_dependent:
             dd = design_spring(tasks, act.with_gear_efficiency(float(row["efficiency"]), True), **kw)
             entry["energy_eq8_direction_dependent_j"] = dd.energy_exact_j / wsum

@@ -221,3 +221,19 @@ def test_nonlinear_and_direction_dependent_columns(cat):
 def act_eta(cat, w):
     """The pair's efficiency: the gearbox's rated one times the belt's."""
     return cat.gearboxes[w["gearbox"]].efficiency * 0.95
+
+
+def test_friction_kept_limits_are_reported_against_an_independent_evaluation(cat, sel):
+    for _, w in sel.ranking.head(3).iterrows():
+        p = _pair(cat, w["motor"], w["gearbox"])
+        a = w["compliance_mrad_per_nm"] * 1e-3
+        peak_u = 0.0
+        for t in TASKS:  # eq. 1 with the Coulomb term sign(q̇_m), eq. 5 with that current
+            tr = t.trajectory
+            vm = p["r"] * (tr.velocity_rad_per_s - a * tr.torque_rate_nm_per_s)
+            am = p["r"] * (tr.acceleration_rad_per_s2 - a * tr.torque_accel_nm_per_s2)
+            tm = p["J"] * am + p["b"] * vm - tr.torque_nm / (p["r"] * p["eta"]) + p["mu"] * np.sign(vm)
+            peak_u = max(peak_u, float(np.abs(p["R"] * tm / p["kt"] + p["kt"] * vm).max()))
+        assert w["peak_voltage_friction"] == pytest.approx(peak_u, rel=1e-6)
+        assert w["peak_limits_met_with_friction"] == bool(peak_u <= p["V"] * (1 + 1e-9)
+                                                          and w["peak_velocity_friction"] <= p["w"] * (1 + 1e-9))
