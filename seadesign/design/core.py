@@ -3,33 +3,30 @@
 The path of a call: :func:`~seadesign.design.problem.as_tasks` and
 :func:`~seadesign.design.objectives.parse_objective` read the arguments;
 :func:`~seadesign.design.build_constraints` turns the keyword limits into constraint objects
-(``CONSTRAINT_KEYWORDS``); :class:`~seadesign.design.problem.DesignProblem`
-computes each task's affine parts of eqs. 7, 1 and 5 and the coefficients of
-eq. 9 once; a solver — :mod:`~seadesign.design.exact` for a linear spring,
-:mod:`~seadesign.design.separable` for a nonlinear one whose problem splits by
-segment, :mod:`~seadesign.design.convex` otherwise — returns the compliances;
-:func:`~seadesign.design.report.constraint_table` checks them against every
-constraint; :class:`~seadesign.design.report.SpringDesign` reports lazily.
+(``CONSTRAINT_KEYWORDS``); the checked arguments become a
+:class:`~seadesign.design.solvers.Request`, and :func:`~seadesign.design.solvers.dispatch`
+hands it to the first solver of the table ``SOLVERS`` that declares it covers it (the true
+model, the one-pass paths, the exact linear and separable solvers, the CVXPY program); every
+solver checks its design against every constraint before it is returned;
+:class:`~seadesign.design.report.SpringDesign` reports lazily.
 """
 
 from __future__ import annotations
 
 import math
-import time
 from typing import Sequence
 
 import numpy as np
 
 from .._checks import as_float, as_int, as_nonnegative, as_positive
 from ..parameters import ActuatorParams
-from ..springs import LinearSpring, PiecewiseLinearSpring, as_spring
-from . import convex, exact, linear, piecewise
+from ..springs import LinearSpring, as_spring
 from .constraints import ElongationLimit, PowerBound, TorqueLimit, VelocityLimit, VoltageLimit
 from .drive_limits import CurrentLimit, InductiveVoltageLimit, RmsCurrentLimit, winding_temperature_limit
-from .errors import SolverError
 from .objectives import parse_objective
 from .problem import DesignProblem, as_tasks, compliance_bounds, resolve_breakpoints
-from .report import FEASIBILITY_RTOL, SpringDesign, constraint_table, violations
+from .solvers import Request, dispatch
+from .report import FEASIBILITY_RTOL, SpringDesign, constraint_table
 
 __all__ = ["design_spring", "constraint_values", "build_constraints", "CONSTRAINT_KEYWORDS", "MAX_SEGMENTS"]
 
@@ -342,119 +339,10 @@ def design_spring(
     if model not in ("convex", "true"):
         raise ValueError(f"model must be 'convex' (eq. 9, the paper's stand-in) or 'true' (eq. 8, limits with "
                          f"friction kept), got {model!r}")
-    if model == "true":
-        return _design_true(tasks, actuator, obj, cons, segments, breakpoints, scales, aggregate, lower, upper,
-                            method, solver)
-    if (segments == 1 and breakpoints is None and method != "cvxpy" and len(tasks) == 1 and scales == [1.0]
-            and obj.energy_only):
-        t0 = time.perf_counter()
-        task = tasks[0]
-        one = linear.solve(task.trajectory, task.actuator or actuator, obj, cons, lower, upper)
-        if one is not None:  # the one-pass path (seadesign.design.linear)
-            x, table, value, flat = one
-            elapsed = time.perf_counter() - t0
-            _check_returned(table, x, x, lower, upper, "exact")
-            return SpringDesign(LinearSpring._trusted(x), obj.labels, task.weight * value, table, "exact",
-                                "piecewise-quadratic", "optimal", elapsed, tasks, actuator, not flat,
-                                constraint_list=cons, scales=scales)
-    if (segments > 1 and method != "cvxpy" and len(tasks) == 1 and scales == [1.0] and aggregate == "sum"
-            and obj.energy_only):
-        t0 = time.perf_counter()
-        task = tasks[0]
-        one = piecewise.solve(task.trajectory, task.actuator or actuator, obj, cons, lower, upper, breakpoints)
-        if one is not None:  # the one-pass path (seadesign.design.piecewise)
-            alpha, table, value, flat = one
-            elapsed = time.perf_counter() - t0
-            _check_returned(table, float(np.min(alpha)), float(np.max(alpha)), lower, upper, "exact")
-            return SpringDesign(PiecewiseLinearSpring._trusted(breakpoints, alpha), obj.labels, task.weight * value,
-                                table, "exact", "separable", "optimal", elapsed, tasks, actuator,
-                                False if flat else None, constraint_list=cons, scales=scales)
-    problem = DesignProblem(tasks, actuator, segments, breakpoints, scales, aggregate)
-
-    t0 = time.perf_counter()
-    if segments == 1 and method != "cvxpy":
-        lo, hi = exact.feasible_interval(problem, cons, lower, upper)
-        x, solver_used = exact.solve_linear(problem, obj, lo, hi)
-        alpha, mname, status = np.array([x]), "exact", "optimal"
-    elif segments > 1 and method != "cvxpy" and _separable_applies(problem, obj, cons):
-        from . import separable
-
-        alpha, solver_used = separable.solve(problem, obj, cons, lower, upper)
-        mname, status = "exact", "optimal"
-    else:
-        if method == "exact":
-            raise ValueError("method='exact' does not cover this problem (a nonlinear spring with aggregate='max', "
-                             "a velocity-norm objective, a power bound or a non-peak velocity bound): use 'cvxpy' "
-                             "or 'auto'")
-        alpha, solver_used, status, _ = convex.solve_cvxpy(problem, obj, cons, lower, upper, solver)
-        mname = "cvxpy"
-    elapsed = time.perf_counter() - t0
-
-    table = constraint_table(problem, cons, alpha)
-    _check_returned(table, float(np.min(alpha)), float(np.max(alpha)), lower, upper, mname)
-    spring = LinearSpring(float(alpha[0])) if breakpoints is None else PiecewiseLinearSpring._trusted(breakpoints, alpha)
-    value = getattr(problem, "objective_at_optimum", None)  # the exact solvers' own evaluation
-    if value is None:
-        vals = [sc.weight * obj.value(sc, sc.at_samples(alpha)) for sc in problem.scenarios]
-        value = max(vals) if aggregate == "max" else sum(vals)
-    if problem.flat:
-        unique = False
-    elif breakpoints is None and mname == "exact" and (obj.energy_only or obj.rms_only):
-        unique = True
-    else:
-        unique = None
-    return SpringDesign(spring, obj.labels, value, table, mname, solver_used, status, elapsed, tasks, actuator, unique,
-                        constraint_list=cons, scales=scales)
-
-
-def _design_true(tasks, actuator, obj, cons, segments, breakpoints, scales, aggregate, lower, upper, method, solver):
-    """``design_spring(..., model="true")``: the exact eq. 8 design of :mod:`~seadesign.design.true_model`."""
-    from . import true_model
-
-    if segments != 1 or breakpoints is not None:
-        raise ValueError(f"model='true' designs linear springs (segments=1); got segments={segments}: a nonlinear "
-                         "spring is designed on the paper's stand-in (model='convex') and reported by eq. 8")
-    if aggregate != "sum":
-        raise ValueError(f"model='true' takes aggregate='sum', got aggregate={aggregate!r}")
-    if method == "cvxpy" or solver is not None:
+    if model == "true" and (method == "cvxpy" or solver is not None):
         raise ValueError("model='true' is not a convex program: method='cvxpy' and solver do not apply to it")
-    reason = true_model.covers(obj, cons)
-    if reason is not None:
-        raise ValueError(reason)
-    t0 = time.perf_counter()
-    problem = DesignProblem(tasks, actuator, 1, None, scales, "sum")
-    x, value = true_model.solve(problem, cons, lower, upper)
-    elapsed = time.perf_counter() - t0
-    # the model's kernels, not the solver's sums: every limit with friction kept and eq. 8 at the design
-    weights = [sc.weight for sc in problem.scenarios]
-    table, kernel, scale = true_model.evaluate_with_friction(tasks, actuator, cons, float(x), scales, weights=weights)
-    _check_returned(table, x, x, lower, upper, "exact (true model)")
-    if not abs(kernel - value) <= 1e-9 * scale + 1e-300:
-        raise SolverError(f"the true-model solver's energy {value!r} J differs from eq. 8 evaluated by the model "
-                          f"{kernel!r} J", "inconsistent")
-    design = SpringDesign(LinearSpring._trusted(float(x)), obj.labels, kernel, table, "exact",
-                          "piecewise-quadratic (eq. 8)", "optimal", elapsed, tasks, actuator,
-                          None if problem.flat else True, constraint_list=cons, scales=scales, model="true")
-    return design
-
-
-def _check_returned(table, alpha_min, alpha_max, lower, upper, mname):
-    """Never return a design that breaks a constraint it was given: :class:`SolverError` otherwise."""
-    outside = not alpha_min >= lower * (1 - FEASIBILITY_RTOL) or (upper is not None
-                                                                and not alpha_max <= upper * (1 + FEASIBILITY_RTOL))
-    if outside or not all(v <= b * (1 + FEASIBILITY_RTOL) for v, b in table.values()):
-        bad = violations(table)
-        shown = "; ".join(f"{k}: {v:.9g} > {b:.9g}" for k, (v, b) in bad.items()) or "compliance bounds"
-        raise SolverError(f"the {mname} solution violates its constraints: {shown}", "infeasible_result")
-
-
-def _separable_applies(problem, obj, cons) -> bool:
-    """Whether the decomposition solver covers the problem (see :mod:`~seadesign.design.separable`)."""
-    try:
-        from . import separable  # noqa: F401
-    except ImportError:
-        return False
-    return separable.applies(problem, obj, cons)
+    return dispatch(Request(tasks, actuator, obj, cons, segments, breakpoints, scales, aggregate, lower, upper,
+                            method, solver, model))
 
 
 def constraint_values(spring, traj, actuator: ActuatorParams, *, max_velocity_rad_per_s=None, velocity_norm="peak",

@@ -1,0 +1,326 @@
+"""The solvers of :func:`~seadesign.design.design_spring`, each declaring what it covers.
+
+:func:`~seadesign.design.design_spring` reads and checks its arguments into a :class:`Request`
+and hands it to :func:`dispatch`, which takes the first entry of ``SOLVERS`` whose model and
+method match and whose ``covers`` returns None (a reason otherwise); the entry's ``run`` returns
+the checked :class:`~seadesign.design.report.SpringDesign`, or None when it declines after a
+look (the one-pass paths decline when their cached structure does not apply). So adding a solver
+is adding an entry, and a problem no entry covers is refused with every entry's reason.
+
+======================  ========  =======  ====================================================
+entry                   model     method   covers
+======================  ========  =======  ====================================================
+true model (linear)     true      exact    eq. 8, linear spring, peak/RMS limits with friction
+one-pass linear         convex    exact    eq. 9, linear, one task, peak limits
+one-pass nonlinear      convex    exact    eq. 9, nonlinear, one task, peak limits
+exact linear            convex    exact    any objective and limit of a linear spring
+separable nonlinear     convex    exact    eq. 9 sum, nonlinear, limits that split by segment
+CVXPY program           convex    cvxpy    everything convex
+======================  ========  =======  ====================================================
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Callable
+
+import numpy as np
+
+from ..springs import LinearSpring, PiecewiseLinearSpring
+from .errors import SolverError
+from .problem import DesignProblem
+from .report import FEASIBILITY_RTOL, SpringDesign, constraint_table, violations
+
+__all__ = ["Request", "Solver", "SOLVERS", "dispatch", "check_returned"]
+
+
+@dataclass
+class Request:
+    """A design request, its arguments read and checked by :func:`~seadesign.design.design_spring`.
+
+    Attributes
+    ----------
+    tasks : list of Task
+        The tasks.
+    actuator : ActuatorParams
+        The actuator of tasks that carry none.
+    objective : WeightedObjective
+        The objective.
+    constraints : list of Constraint
+        The limits.
+    segments : int
+        1 for a linear spring.
+    breakpoints : ndarray or None
+        Torque breakpoints of a nonlinear spring [N·m].
+    scales : list of float
+        Tolerance scales of the compliance [-].
+    aggregate : str
+        ``"sum"`` or ``"max"``.
+    lower, upper : float or None
+        Compliance bounds [rad/(N·m)].
+    method : str
+        ``"auto"``, ``"exact"`` or ``"cvxpy"``.
+    solver : str or None
+        CVXPY solver name.
+    model : str
+        ``"convex"`` (eq. 9, friction neglected in the limits) or ``"true"`` (eq. 8, friction kept).
+    """
+
+    tasks: list
+    actuator: object
+    objective: object
+    constraints: list
+    segments: int
+    breakpoints: np.ndarray | None
+    scales: list
+    aggregate: str
+    lower: float
+    upper: float | None
+    method: str
+    solver: str | None
+    model: str
+    extra: dict = field(default_factory=dict)
+
+    @cached_property
+    def problem(self) -> DesignProblem:
+        """The general problem (tasks × scales, segments), built once when a solver needs it."""
+        return DesignProblem(self.tasks, self.actuator, self.segments, self.breakpoints, self.scales, self.aggregate)
+
+    @property
+    def one_task(self) -> bool:
+        """One task without a tolerance: what the one-pass paths need."""
+        return len(self.tasks) == 1 and self.scales == [1.0]
+
+
+@dataclass(frozen=True)
+class Solver:
+    """An entry of ``SOLVERS``: a name, the model and method it serves, what it covers, how it runs.
+
+    Attributes
+    ----------
+    name : str
+        As reported in refusals.
+    model : str
+        ``"convex"`` or ``"true"``.
+    method : str
+        The ``method=`` that selects it besides ``"auto"`` (``"exact"`` or ``"cvxpy"``).
+    covers : callable
+        ``Request -> str or None``: None when it covers the request, else why not.
+    run : callable
+        ``Request -> SpringDesign or None``.
+    """
+
+    name: str
+    model: str
+    method: str
+    covers: Callable
+    run: Callable
+
+
+def check_returned(table, alpha_min, alpha_max, lower, upper, mname):
+    """Never return a design that breaks a constraint it was given: :class:`SolverError` otherwise.
+
+    Parameters
+    ----------
+    table : dict
+        ``name -> (value, bound)`` at the design.
+    alpha_min, alpha_max : float
+        Its smallest and largest compliance [rad/(N·m)].
+    lower, upper : float or None
+        The compliance bounds [rad/(N·m)].
+    mname : str
+        The method, for the message.
+    """
+    outside = not alpha_min >= lower * (1 - FEASIBILITY_RTOL) or (upper is not None
+                                                                and not alpha_max <= upper * (1 + FEASIBILITY_RTOL))
+    if outside or not all(v <= b * (1 + FEASIBILITY_RTOL) for v, b in table.values()):
+        bad = violations(table)
+        shown = "; ".join(f"{k}: {v:.9g} > {b:.9g}" for k, (v, b) in bad.items()) or "compliance bounds"
+        raise SolverError(f"the {mname} solution violates its constraints: {shown}", "infeasible_result")
+
+
+# ---------------------------------------------------------------------------- the true model
+def _covers_true(req):
+    from . import true_model
+
+    if req.segments != 1 or req.breakpoints is not None:
+        return (f"model='true' designs linear springs (segments=1); got segments={req.segments}: a nonlinear "
+                "spring is designed on the paper's stand-in (model='convex') and reported by eq. 8")
+    if req.aggregate != "sum":
+        return f"model='true' takes aggregate='sum', got aggregate={req.aggregate!r}"
+    return true_model.covers(req.objective, req.constraints)
+
+
+def _run_true(req):
+    from . import true_model
+
+    t0 = time.perf_counter()
+    problem = DesignProblem(req.tasks, req.actuator, 1, None, req.scales, "sum")
+    x, value = true_model.solve(problem, req.constraints, req.lower, req.upper)
+    elapsed = time.perf_counter() - t0
+    # the model's kernels, not the solver's sums: every limit with friction kept and eq. 8 at the design
+    weights = [sc.weight for sc in problem.scenarios]
+    table, kernel, scale = true_model.evaluate_with_friction(req.tasks, req.actuator, req.constraints, float(x),
+                                                             req.scales, weights=weights)
+    check_returned(table, x, x, req.lower, req.upper, "exact (true model)")
+    if not abs(kernel - value) <= 1e-9 * scale + 1e-300:
+        raise SolverError(f"the true-model solver's energy {value!r} J differs from eq. 8 evaluated by the model "
+                          f"{kernel!r} J", "inconsistent")
+    return SpringDesign(LinearSpring._trusted(float(x)), req.objective.labels, kernel, table, "exact",
+                        "piecewise-quadratic (eq. 8)", "optimal", elapsed, req.tasks, req.actuator,
+                        None if problem.flat else True, constraint_list=req.constraints, scales=req.scales,
+                        model="true")
+
+
+# ---------------------------------------------------------------------------- the paper's stand-in
+def _covers_one_pass_linear(req):
+    if req.segments != 1 or req.breakpoints is not None or not req.one_task or not req.objective.energy_only:
+        return "one task without a tolerance, a linear spring and an eq. 9 objective"
+    return None
+
+
+def _run_one_pass_linear(req):
+    from . import linear
+
+    t0 = time.perf_counter()
+    task = req.tasks[0]
+    one = linear.solve(task.trajectory, task.actuator or req.actuator, req.objective, req.constraints, req.lower,
+                       req.upper)
+    if one is None:  # its cached structure does not apply (e.g. a load-dependent Coulomb level)
+        return None
+    x, table, value, flat = one
+    elapsed = time.perf_counter() - t0
+    check_returned(table, x, x, req.lower, req.upper, "exact")
+    return SpringDesign(LinearSpring._trusted(x), req.objective.labels, task.weight * value, table, "exact",
+                        "piecewise-quadratic", "optimal", elapsed, req.tasks, req.actuator, not flat,
+                        constraint_list=req.constraints, scales=req.scales)
+
+
+def _covers_one_pass_nonlinear(req):
+    if req.segments == 1 or not req.one_task or req.aggregate != "sum" or not req.objective.energy_only:
+        return "one task without a tolerance, a nonlinear spring, an eq. 9 objective summed"
+    return None
+
+
+def _run_one_pass_nonlinear(req):
+    from . import piecewise
+
+    t0 = time.perf_counter()
+    task = req.tasks[0]
+    one = piecewise.solve(task.trajectory, task.actuator or req.actuator, req.objective, req.constraints, req.lower,
+                          req.upper, req.breakpoints)
+    if one is None:
+        return None
+    alpha, table, value, flat = one
+    elapsed = time.perf_counter() - t0
+    check_returned(table, float(np.min(alpha)), float(np.max(alpha)), req.lower, req.upper, "exact")
+    return SpringDesign(PiecewiseLinearSpring._trusted(req.breakpoints, alpha), req.objective.labels,
+                        task.weight * value, table, "exact", "separable", "optimal", elapsed, req.tasks, req.actuator,
+                        False if flat else None, constraint_list=req.constraints, scales=req.scales)
+
+
+def _covers_exact_linear(req):
+    return None if req.segments == 1 else "a linear spring (segments=1)"
+
+
+def _run_exact_linear(req):
+    from . import exact
+
+    t0 = time.perf_counter()
+    problem = req.problem
+    lo, hi = exact.feasible_interval(problem, req.constraints, req.lower, req.upper)
+    x, solver_used = exact.solve_linear(problem, req.objective, lo, hi)
+    return _general_result(req, np.array([x]), "exact", solver_used, "optimal", time.perf_counter() - t0)
+
+
+def _covers_separable(req):
+    from . import separable
+
+    if req.segments == 1:
+        return "a nonlinear spring (segments > 1)"
+    if not separable.applies(req.problem, req.objective, req.constraints):
+        return ("an energy objective with aggregate='sum' and limits that split by segment (not the power bound, "
+                "the voltage with inductance, velocity norms but the peak and the RMS)")
+    return None
+
+
+def _run_separable(req):
+    from . import separable
+
+    t0 = time.perf_counter()
+    alpha, solver_used = separable.solve(req.problem, req.objective, req.constraints, req.lower, req.upper)
+    return _general_result(req, alpha, "exact", solver_used, "optimal", time.perf_counter() - t0)
+
+
+def _run_cvxpy(req):
+    from . import convex
+
+    t0 = time.perf_counter()
+    alpha, solver_used, status, _ = convex.solve_cvxpy(req.problem, req.objective, req.constraints, req.lower,
+                                                       req.upper, req.solver)
+    return _general_result(req, alpha, "cvxpy", solver_used, status, time.perf_counter() - t0)
+
+
+def _general_result(req, alpha, mname, solver_used, status, elapsed):
+    """Check a general solver's compliances against every constraint and report them."""
+    problem, obj = req.problem, req.objective
+    table = constraint_table(problem, req.constraints, alpha)
+    check_returned(table, float(np.min(alpha)), float(np.max(alpha)), req.lower, req.upper, mname)
+    spring = (LinearSpring(float(alpha[0])) if req.breakpoints is None
+              else PiecewiseLinearSpring._trusted(req.breakpoints, alpha))
+    value = getattr(problem, "objective_at_optimum", None)  # the exact solvers' own evaluation
+    if value is None:
+        vals = [sc.weight * obj.value(sc, sc.at_samples(alpha)) for sc in problem.scenarios]
+        value = max(vals) if req.aggregate == "max" else sum(vals)
+    if problem.flat:
+        unique = False
+    elif req.breakpoints is None and mname == "exact" and (obj.energy_only or obj.rms_only):
+        unique = True
+    else:
+        unique = None
+    return SpringDesign(spring, obj.labels, value, table, mname, solver_used, status, elapsed, req.tasks,
+                        req.actuator, unique, constraint_list=req.constraints, scales=req.scales)
+
+
+#: The solvers in order of preference: ``design_spring`` takes the first that matches and covers.
+SOLVERS = (
+    Solver("true model (linear)", "true", "exact", _covers_true, _run_true),
+    Solver("one-pass linear", "convex", "exact", _covers_one_pass_linear, _run_one_pass_linear),
+    Solver("one-pass nonlinear", "convex", "exact", _covers_one_pass_nonlinear, _run_one_pass_nonlinear),
+    Solver("exact linear", "convex", "exact", _covers_exact_linear, _run_exact_linear),
+    Solver("separable nonlinear", "convex", "exact", _covers_separable, _run_separable),
+    Solver("CVXPY program", "convex", "cvxpy", lambda req: None, _run_cvxpy),
+)
+
+
+def dispatch(req: Request) -> SpringDesign:
+    """The design from the first solver of ``SOLVERS`` that matches the request's model and method and covers it.
+
+    Parameters
+    ----------
+    req : Request
+        The checked request.
+
+    Raises
+    ------
+    ValueError
+        No solver covers it: every matching entry's reason is given.
+    """
+    reasons = []
+    for entry in SOLVERS:
+        if entry.model != req.model or req.method not in ("auto", entry.method):
+            continue
+        why = entry.covers(req)
+        if why is not None:
+            reasons.append(f"{entry.name}: {why}")
+            continue
+        design = entry.run(req)
+        if design is not None:
+            return design
+        reasons.append(f"{entry.name}: declined (its one-pass structure does not apply)")
+    if req.model == "true" and len(reasons) == 1:
+        raise ValueError(reasons[0].split(": ", 1)[1])
+    raise ValueError(f"method={req.method!r} does not cover this problem with model={req.model!r}: "
+                     + "; ".join(reasons))
