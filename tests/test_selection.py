@@ -237,3 +237,29 @@ def test_friction_kept_limits_are_reported_against_an_independent_evaluation(cat
         assert w["peak_voltage_friction"] == pytest.approx(peak_u, rel=1e-6)
         assert w["peak_limits_met_with_friction"] == bool(peak_u <= p["V"] * (1 + 1e-9)
                                                           and w["peak_velocity_friction"] <= p["w"] * (1 + 1e-9))
+
+
+def test_a_users_own_records_are_searched(tmp_path):
+    """A user's motor (a copy of a feasible maxon record under a new key) and gearbox join the search."""
+    from test_catalogue import GEARBOX_HEADER, MOTOR_HEADER
+
+    base = load_catalogue(["Maxon"])
+    m = base.motors["MM_634043"]
+    row = ",".join(str(x) for x in ("CU_MINE", "Custom", "MINE", m.motor_type, m.nominal_voltage_v,
+                                     m.torque_constant_nm_per_a, m.resistance_ohm, m.inductance_h, m.mass_kg,
+                                     m.rotor_inertia_kg_m2, m.no_load_speed_rad_per_s, m.no_load_current_a,
+                                     m.continuous_current_a, "inf", m.max_speed_rad_per_s, "inf", "inf", "", "",
+                                     m.rth_winding_housing_k_per_w, m.rth_housing_ambient_k_per_w,
+                                     "phase_to_phase", "datasheet", "motor"))
+    (tmp_path / "mine_motors.csv").write_text(MOTOR_HEADER + ",resistance_convention,inertia_convention,record_level\n"
+                                              + row + "\n")
+    g = base.gearboxes["MM_223087"]
+    (tmp_path / "mine_gearboxes.csv").write_text(GEARBOX_HEADER + "\n" + ",".join(str(x) for x in (
+        "CU_GB_R26", "Custom", "GB_R26", g.gear_type, g.stages, g.ratio, g.mass_kg, g.input_inertia_kg_m2,
+        g.efficiency, 1, g.max_intermittent_torque_nm, g.max_continuous_torque_nm)) + "\n")
+    (tmp_path / "mine_compatibility.csv").write_text("CU_MINE,CU_GB_R*\n")
+    cat = load_catalogue(["Maxon"], user_folder=tmp_path)
+    s = select_drives(TASKS, cat, progress=False, top=3, max_elongation_rad=ELONG, **STAGE)
+    t = s.table.set_index(["motor", "gearbox"])
+    mine, theirs = t.loc[("CU_MINE", "CU_GB_R26")], t.loc[("MM_634043", "MM_223087")]
+    assert mine["feasible"] and mine["energy_j"] == pytest.approx(theirs["energy_j"], rel=1e-12)
