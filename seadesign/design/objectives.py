@@ -131,7 +131,8 @@ class Energy(Objective):
             Compliance at each sample [rad/(N·m)]: a scalar (linear spring), ``(n,)``, or with a
             trailing axis of designs that broadcasts.
         """
-        per = eq9_per_sample(sc.coef, a, coulomb=self.coulomb)
+        # a solver's compliances may sit a few ulps below zero (interior-point round-off); eq. 9 there is eq. 9 at 0
+        per = eq9_per_sample(sc.coef, np.maximum(a, 0.0), coulomb=self.coulomb)
         return sc.coef.dt_s * per.sum(axis=0)
 
     def terms(self, sc):
