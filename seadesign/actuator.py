@@ -256,6 +256,18 @@ class Selection:
         """The rows of ``best`` on the Pareto front, by increasing size."""
         return self.best[self.best["pareto"]].sort_values(self.size)
 
+    def spec(self, **options):
+        """The selection's spec sheet (:func:`seadesign.spec.spec_sheet`): dict, JSON, CSV, Markdown and a figure.
+
+        Parameters
+        ----------
+        **options
+            Passed to :func:`seadesign.spec.spec_sheet`.
+        """
+        from .spec import spec_sheet
+
+        return spec_sheet(self, **options)
+
     @property
     def winner(self) -> str:
         """The motor of the lowest-energy feasible candidate overall."""
