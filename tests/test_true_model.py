@@ -219,10 +219,13 @@ def test_convex_design_reports_a_limit_it_breaks_with_friction(key, seed):
     assert bound * (1 - 1e-6) <= got <= bound * (1 + 1e-9)  # at the limit with friction kept: it binds
 
 
-def test_several_tasks_weights_and_tolerance_against_brute_force():
+@pytest.mark.parametrize("eta", [1.0, 0.8])
+def test_several_tasks_weights_and_tolerance_against_brute_force(eta):
     rng = np.random.default_rng(11)
     a, b = random_periodic(rng, n=100, harmonics=3), random_periodic(rng, n=150, harmonics=4)
     act = sd.ActuatorParams.table_i()
+    if eta < 1:  # a direction-dependent gear: a load-dependent Coulomb level with the motor's sign
+        act = act.with_gear_efficiency(eta, direction_dependent=True)
     tol, w = 0.1, (0.7, 0.3)
     d = design_spring([a, b], act, weights=list(w), model="true", compliance_tolerance=tol, max_torque_nm=1.8,
                       max_compliance_rad_per_nm=0.05)

@@ -49,7 +49,7 @@ from .drive_limits import CurrentLimit, RmsCurrentLimit, WindingTemperatureLimit
 from .errors import InfeasibleDesignError
 from .intervals import abs_affine_interval, feasible_set, minimize_pieces
 
-__all__ = ["COVERS", "covers", "solve", "limits_with_friction"]
+__all__ = ["COVERS", "covers", "is_quadratic_limit", "solve", "limits_with_friction", "evaluate_with_friction"]
 
 #: The constraint types this solver covers (a peak velocity norm, or the RMS of velocity).
 COVERS = (VelocityLimit, TorqueLimit, VoltageLimit, ElongationLimit, CurrentLimit, RmsCurrentLimit,
@@ -74,6 +74,17 @@ def covers(objective, constraints) -> str | None:
         if isinstance(con, VelocityLimit) and con.p not in (math.inf, 2.0):
             return f"model='true' covers peak and RMS velocity limits, not the p = {con.p:g} norm"
     return None
+
+
+def is_quadratic_limit(con) -> bool:
+    """Whether a limit is a quadratic per piece (RMS current, winding temperature, RMS velocity), not per sample.
+
+    Parameters
+    ----------
+    con : Constraint
+        A limit.
+    """
+    return isinstance(con, RmsCurrentLimit) or (isinstance(con, VelocityLimit) and con.p == 2.0)
 
 
 class _Windows:
@@ -309,7 +320,7 @@ def solve(problem, constraints, lower, upper):
 
     flo, fhi = [], []
     for con in constraints:
-        if isinstance(con, RmsCurrentLimit) or (isinstance(con, VelocityLimit) and con.p == 2.0):
+        if is_quadratic_limit(con):
             continue
         for blk in blocks:
             lo, hi = _forbidden(blk, con)
