@@ -22,6 +22,7 @@ from scipy.linalg import expm
 import seadesign as sd
 from seadesign import energy, model, parallel, tasks, thermal
 from seadesign.friction import identify_friction
+from seadesign.thermal import ThermalRunawayError
 from seadesign.trajectories import LoadTrajectory
 
 ACT = sd.ActuatorParams.table_i()
@@ -256,3 +257,62 @@ def test_friction_fit_standard_errors_match_the_noise():
     assert fit.coulomb_std_nm == pytest.approx(want[0], rel=0.05)
     assert fit.viscous_std_nm_s_per_rad == pytest.approx(want[1], rel=0.05)
     assert math.isclose(fit.coulomb_nm, 0.036, abs_tol=4 * want[0])
+
+
+# ----------------------------------------------------------------------- thermal: survivors of `make mutation`
+def test_runaway_current_closed_form():
+    """i_run = 1/sqrt(alpha_Cu R_m@a (R_wh + R_ha)); infinite without a copper coefficient."""
+    g = THERM.copper_coefficient_per_k * ACT.resistance_ohm * (THERM.r_wh_k_per_w + THERM.r_ha_k_per_w)
+    assert thermal.runaway_current_a(ACT, THERM) == pytest.approx(1 / math.sqrt(g), rel=1e-14)
+    assert thermal.runaway_current_a(ACT, THERM.replace(copper_coefficient_per_k=0.0)) == math.inf
+
+
+def test_thermal_initial_temperatures_against_the_reference():
+    """Initial temperatures enter as the initial rise; the first sample is the initial state itself."""
+    t = np.array([0.0, 10.0, 100.0, 1000.0])
+    i = np.array([4.0, 4.0, 1.0, 1.0])
+    ta = THERM.ambient_temperature_c
+    res = thermal.winding_temperature(t, i, ACT, THERM, initial_winding_c=80.0, initial_housing_c=50.0)
+    assert (res.winding_c[0], res.housing_c[0]) == (80.0, 50.0)
+    x = np.array([80.0 - ta, 50.0 - ta])
+    for k in range(3):  # the augmented matrix exponential from the initial rise
+        u, h = i[k] ** 2, t[k + 1] - t[k]
+        a = np.array([[(u * ACT.resistance_ohm * THERM.copper_coefficient_per_k - 1 / THERM.r_wh_k_per_w)
+                       / THERM.c_wa_j_per_k, 1 / (THERM.r_wh_k_per_w * THERM.c_wa_j_per_k),
+                       u * ACT.resistance_ohm / THERM.c_wa_j_per_k],
+                      [1 / (THERM.r_wh_k_per_w * THERM.c_ha_j_per_k),
+                       -(1 / THERM.r_wh_k_per_w + 1 / THERM.r_ha_k_per_w) / THERM.c_ha_j_per_k, 0.0], [0, 0, 0]])
+        x = (expm(a * h) @ np.r_[x, 1.0])[:2]
+        assert res.winding_c[k + 1] - ta == pytest.approx(x[0], rel=1e-9)
+        assert res.housing_c[k + 1] - ta == pytest.approx(x[1], rel=1e-9)
+
+
+def test_thermal_tiny_steps_against_the_reference():
+    """Steps with |lambda h| < 1e-8 take the series branch of (e^{lambda h} - 1)/lambda: still exact."""
+    t = np.arange(6) * 1e-7
+    i = np.full(6, 8.0)
+    res = thermal.winding_temperature(t, i, ACT, THERM)
+    ref = _ref_thermal(t, i, ACT, THERM)
+    assert ref[-1, 0] > 0  # the winding does heat over the steps
+    # 1e-7: the eigenvector form V e^{Λh} V^{-1} loses ~cond(V) eps (1e-8 relative measured) on a rise of 5e-8 K;
+    # a wrong series term (2 + λh/2 for 1 + λh/2) is a factor 2, the λh/2 term itself is 1e-8 of the rise
+    np.testing.assert_allclose(res.winding_c - THERM.ambient_temperature_c, ref[:, 0], rtol=1e-7, atol=1e-18)
+
+
+def test_thermal_ceiling_is_the_winding_temperature():
+    """Runaway is declared when the *winding* passes MODEL_CEILING_C (absolute, not a rise), not before."""
+    i = 1.2 * thermal.runaway_current_a(ACT, THERM)
+    t = np.linspace(0.0, 20000.0, 2001)
+    with pytest.raises(ThermalRunawayError):
+        thermal.winding_temperature(t, np.full(t.size, i), ACT, THERM)
+    # just below the ceiling: accepted, and the housing (cooler) never triggers it
+    hot = thermal.winding_temperature(t[:2], [0.0, 0.0], ACT, THERM, initial_winding_c=thermal.MODEL_CEILING_C - 1,
+                                      initial_housing_c=thermal.MODEL_CEILING_C - 1)
+    assert hot.winding_c[-1] < thermal.MODEL_CEILING_C
+    for bad in (thermal.ABSOLUTE_ZERO_C - 1, thermal.MODEL_CEILING_C + 1):
+        with pytest.raises(ValueError, match="initial_winding_c"):
+            thermal.winding_temperature([0.0, 1.0], [0.0, 0.0], ACT, THERM, initial_winding_c=bad)
+    with pytest.raises(ValueError, match="time_s"):
+        thermal.winding_temperature([0.0, 1.0, 1.0], [0.0, 0.0, 0.0], ACT, THERM)
+    one = thermal.winding_temperature([0.0], [3.0], ACT, THERM)  # one sample: the initial state
+    assert one.winding_c.tolist() == [THERM.ambient_temperature_c]
