@@ -131,6 +131,9 @@ class ActuatorParams(_Record):
         super().__post_init__()
         if self.gear_efficiency > 1.0:
             raise ValueError(f"gear_efficiency must be in (0, 1], got {self.gear_efficiency!r}")
+        from .plausibility import check_actuator
+
+        check_actuator(self, stacklevel=4)  # fields that look like unit mistakes ("k_t = 140: mN·m/A?") warn
 
     def with_gear_efficiency(self, efficiency: float, direction_dependent: bool = False) -> "ActuatorParams":
         r"""A copy with a transmission efficiency :math:`\eta` [-], constant or direction-dependent.

@@ -336,6 +336,10 @@ def design_spring(
                              max_current_a=max_current_a, max_rms_current_a=max_rms_current_a,
                              max_winding_temperature_c=max_winding_temperature_c, thermal=thermal,
                              winding_inductance_h=winding_inductance_h)
+    from ..plausibility import check_limits
+
+    check_limits(actuator, max_elongation_rad=max_elongation_rad, max_velocity_rad_per_s=max_velocity_rad_per_s,
+                 max_voltage_v=max_voltage_v, max_torque_nm=max_torque_nm, stacklevel=3)  # "15 rad: degrees?"
     if model not in ("convex", "true"):
         raise ValueError(f"model must be 'convex' (eq. 9, the paper's stand-in) or 'true' (eq. 8, limits with "
                          f"friction kept), got {model!r}")

@@ -493,7 +493,7 @@ def solve_arrays(a2, a1, z, w, seg, lo, hi, elongation=None, rms=(), *, lo_names
         The kinks ``z`` are already in increasing order (only the stable sort by segment remains).
     kinks : _Kinks, optional
         ``z, w, seg`` already grouped in (segment, z) order, with their sums (the private ``_Kinks``
-        of :func:`segment_energy`); then they are not sorted again.
+        of :func:`~seadesign.design.separable.segment_energy`); then they are not sorted again.
 
     Returns
     -------

@@ -163,12 +163,12 @@ class WindingTemperatureLimit(RmsCurrentLimit):
 
     Notes
     -----
-    With the winding resistance :math:`R(T) = R_{m@a}(1 + lpha_{Cu}(T - T_a))` the steady state
+    With the winding resistance :math:`R(T) = R_{m@a}(1 + \alpha_{Cu}(T - T_a))` the steady state
     of eq. 6 under a current whose period is short against the thermal time constants
     depends on the mean of :math:`i^2` only, and rises monotonically with it until runaway:
 
-    .. math:: T_w - T_a = rac{\overline{i^2}R_{m@a}R_{th}}{1 - lpha_{Cu}\overline{i^2}R_{m@a}R_{th}}
-              \le \Delta T \iff \overline{i^2} \le rac{\Delta T}{R_{m@a}R_{th}(1 + lpha_{Cu}\Delta T)},
+    .. math:: T_w - T_a = \frac{\overline{i^2}R_{m@a}R_{th}}{1 - \alpha_{Cu}\overline{i^2}R_{m@a}R_{th}}
+              \le \Delta T \iff \overline{i^2} \le \frac{\Delta T}{R_{m@a}R_{th}(1 + \alpha_{Cu}\Delta T)},
 
     :math:`R_{th} = R_{wh} + R_{ha}`, :math:`\Delta T = T_{max} - T_a`.
     """
@@ -213,12 +213,12 @@ def winding_temperature_limit(temperature_c: float, actuator, thermal) -> Windin
     actuator : ActuatorParams
         Gives :math:`R_{m@a}`, the winding resistance at ambient [Ω].
     thermal : ThermalParams
-        Gives :math:`R_{wh}, R_{ha}, lpha_{Cu}, T_a`.
+        Gives :math:`R_{wh}, R_{ha}, \alpha_{Cu}, T_a`.
 
     Returns
     -------
     WindingTemperatureLimit
-        Its ``bound`` is :math:`\sqrt{\Delta T/(R_{m@a}R_{th}(1 + lpha_{Cu}\Delta T))}` [A].
+        Its ``bound`` is :math:`\sqrt{\Delta T/(R_{m@a}R_{th}(1 + \alpha_{Cu}\Delta T))}` [A].
     """
     from .._checks import as_float
     from ..parameters import ThermalParams

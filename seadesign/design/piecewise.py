@@ -15,7 +15,7 @@ design needs is linear in the five load channels :math:`X`
 * the elongation limit is the two couplings at the extreme torques
   (:func:`~seadesign.design.separable.elongation_couplings`).
 
-The exact decomposition solver (:func:`~seadesign.design.separable.solve_arrays`) then
+The exact decomposition solver (:func:`~seadesign.design.decomposition.solve_arrays`) then
 gives the optimum, and the limits' values there come from the same rows.
 :func:`~seadesign.design.design_spring` takes this path when it applies (one task without a
 tolerance, ``segments > 1``, an eq. 9 objective, peak velocity, torque, voltage and elongation

@@ -367,8 +367,18 @@ def evaluate_with_friction(tasks, actuator, constraints, spring, scales=(1.0,), 
 
     Parameters
     ----------
-    tasks, actuator, constraints, spring, scales, fallback
-        As for :func:`limits_with_friction`.
+    tasks : list of Task
+        The tasks.
+    actuator : ActuatorParams
+        The actuator of tasks that carry none.
+    constraints : sequence of Constraint
+        The limits.
+    spring : LinearSpring, PiecewiseLinearSpring or float
+        The spring (a number is a linear compliance [rad/(N·m)]).
+    scales : sequence of float, default (1.0,)
+        Tolerance scales of the compliance [-].
+    fallback : dict, optional
+        Entries for limits without a friction-kept form here (as for :func:`limits_with_friction`).
     weights : sequence of float, optional
         Weight of each (task, scale) scenario in eq. 8, in the order tasks × scales (default:
         the task's weight shared between its scales).
