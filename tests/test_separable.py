@@ -384,6 +384,7 @@ def test_segment_with_zero_torque_rate_everywhere():
         assert ex.spring.compliances_rad_per_nm[2] == 2e-4  # flat: the smallest feasible compliance
 
 
+@pytest.mark.filterwarnings("ignore::seadesign.plausibility.PlausibilityWarning")  # limits of 1e4-1e6 rad/s: none
 def test_all_constraints_inactive_is_the_unconstrained_optimum():
     rng = np.random.default_rng(7)
     trajs = _tasks(rng, 2, 150)
@@ -445,6 +446,7 @@ def test_jump_of_the_coupling_is_filled_exactly():
         separable.solve_arrays([0.0], [-1.0], [], [], [], [0.0], [np.inf])
 
 
+@pytest.mark.filterwarnings("ignore::seadesign.plausibility.PlausibilityWarning")  # limits of 1e4-1e6 rad/s: none
 def test_applies():
     rng = np.random.default_rng(2)
     (tr,) = _tasks(rng, 1, 100)

@@ -110,12 +110,15 @@ def test_velocity_in_rpm(actuator):
 
 
 def test_velocity_in_rpm_in_the_actuator():
-    _one(check_actuator, "rpm?", sd.ActuatorParams.table_i().replace(max_velocity_rad_per_s=2455.0))
+    with pytest.warns(PlausibilityWarning, match="rpm?"):  # the record itself warns when it is made
+        act = sd.ActuatorParams.table_i().replace(max_velocity_rad_per_s=2455.0)
+    _one(check_actuator, "rpm?", act)
 
 
 def test_torque_constant_in_mnm_per_a():
-    _one(check_actuator, r"torque_constant_nm_per_a=140 N·m/A .* mN·m/A\? \(140 mN·m/A = 0.14 N·m/A\)",
-         sd.ActuatorParams.table_i().replace(torque_constant_nm_per_a=140.0))
+    with pytest.warns(PlausibilityWarning, match="mN·m/A"):  # the record itself warns when it is made
+        act = sd.ActuatorParams.table_i().replace(torque_constant_nm_per_a=140.0)
+    _one(check_actuator, r"torque_constant_nm_per_a=140 N·m/A .* mN·m/A\? \(140 mN·m/A = 0.14 N·m/A\)", act)
 
 
 def test_body_mass_in_grams():
