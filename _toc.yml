@@ -13,12 +13,20 @@ parts:
     numbered: true
     chapters:
       - file: notebooks/06_real_tasks
-      - file: notebooks/08_actuator
+      - file: notebooks/07_actuator
   - caption: Results and reference
     chapters:
-      - file: notebooks/07_scorecard
+      - file: notebooks/08_scorecard
       - file: notebooks/09_performance
       - file: book/rerun
       - file: book/bench
       - file: book/api
+        sections:
+          - file: book/api/models
+          - file: book/api/design
+          - file: book/api/thermal
+          - file: book/api/tasks
+          - file: book/api/catalogue
+          - file: book/api/bench
+          - file: book/api/book
       - file: book/references

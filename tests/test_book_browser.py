@@ -1,5 +1,9 @@
 """The rendered book in a real browser: every page loads without console errors, its figures
-and equations render, and its internal links resolve.
+and equations render, and its internal links resolve; and it reads as a paper at 1280 px: no word
+broken inside itself in a table or caption, no text overflowing its box outside a scroll box, no
+code shown unless it teaches the API (tagged ``teaching``), no words of the project's history,
+every figure and table with its own caption, every displayed equation within the column.
+Screenshots of every page go to ``_build/screenshots``.
 
 Needs Debian's ``chromium`` (``/usr/bin/chromium``) and Playwright's Python client (no browser
 download). Builds the book first if ``_build/html`` is missing.
@@ -76,7 +80,10 @@ def book_pages():
     return [p for p in pages if p not in ("genindex.html", "search.html")]
 
 
-EXPECTED_PAGES = ["book/intro.html", "book/api.html", "book/references.html", "book/rerun.html", "book/bench.html"] + [
+API_PAGES = [f"book/api/{p.stem}.html" for p in sorted((ROOT / "book" / "api").glob("*.md"))]
+SHOTS = ROOT / "_build" / "screenshots"
+
+EXPECTED_PAGES = ["book/intro.html", "book/api.html", "book/references.html", "book/rerun.html", "book/bench.html"] + API_PAGES + [
     f"notebooks/{p.stem}.html" for p in sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))]
 
 
@@ -137,7 +144,7 @@ def _check_page(browser, site, rel):
     broken_imgs = page.evaluate(
         "() => Array.from(document.images).filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.src)")
     problems += [f"{rel}: image does not load: {s}" for s in broken_imgs]
-    if rel.startswith("notebooks/") and rel != "notebooks/07_scorecard.html":
+    if rel.startswith("notebooks/") and rel != "notebooks/08_scorecard.html":
         n_fig = page.locator("figure img").count()
         if n_fig == 0:
             problems.append(f"{rel}: no figure with an image")
@@ -164,6 +171,9 @@ def _check_page(browser, site, rel):
             text = target.read_text(errors="ignore")
             if f'id="{u.fragment}"' not in text and f"id='{u.fragment}'" not in text:
                 problems.append(f"{rel}: link to a missing anchor {href}")
+    problems += _reading_checks(page, rel)
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(SHOTS / (rel.replace("/", "__").replace(".html", ".png"))), full_page=True)
     problems += [f"{rel}: console error: {e}" for e in errors]
     problems += [f"{rel}: failed request: {f}" for f in failed if "127.0.0.1" in f]
     problems += [f"{rel}: tried to load an external resource (offline machine): {e}" for e in external]
@@ -171,9 +181,110 @@ def _check_page(browser, site, rel):
     return problems
 
 
+#: Words of the project's history that a reader must not meet.
+HISTORY_JS = r"""() => {
+    const text = document.querySelector('main, article, body').innerText;
+    return Array.from(text.matchAll(/.{0,40}\b(issues?|refactor\w*|old core)\b.{0,40}/gi)).map(m => m[0]);
+}"""
+
+#: Words broken across lines inside a table cell or a caption: a word whose Range has rectangles on
+#: more than one line.
+BROKEN_WORDS_JS = r"""() => {
+    const out = [];
+    const boxes = document.querySelectorAll('article td, article th, article caption, article figcaption');
+    for (const box of boxes) {
+        const walker = document.createTreeWalker(box, NodeFilter.SHOW_TEXT);
+        let node;
+        while ((node = walker.nextNode())) {
+            const re = /\S+/g;
+            let m;
+            while ((m = re.exec(node.data))) {
+                const r = document.createRange();
+                r.setStart(node, m.index);
+                r.setEnd(node, m.index + m[0].length);
+                const tops = new Set(Array.from(r.getClientRects()).filter(q => q.width > 0)
+                                     .map(q => Math.round(q.top)));
+                if (tops.size > 1) out.push(m[0]);
+            }
+        }
+    }
+    return out.slice(0, 20);
+}"""
+
+#: Text wider than its box, or anything past the window's right edge, outside a scroll box.
+OVERFLOW_TEXT_JS = r"""() => {
+    const scrolls = el => {
+        for (let a = el.parentElement; a; a = a.parentElement) {
+            const o = getComputedStyle(a).overflowX;
+            if (o === 'auto' || o === 'scroll') return true;
+        }
+        return false;
+    };
+    const W = document.documentElement.clientWidth;
+    const out = [];
+    for (const el of document.querySelectorAll('article p, article li, article td, article th, article caption, '
+                                               + 'article figcaption, article h1, article h2, article h3, article dt, '
+                                               + 'article dd, article img, article pre, article table')) {
+        if (!el.getClientRects().length || scrolls(el)) continue;
+        const r = el.getBoundingClientRect();
+        const own = getComputedStyle(el).overflowX;
+        const wider = el.scrollWidth > el.clientWidth + 1 && !['auto', 'scroll'].includes(own) && el.tagName !== 'IMG';
+        if (wider || r.right > W + 1) out.push(`${el.tagName.toLowerCase()}: ${el.innerText.slice(0, 50)}`);
+    }
+    return out.slice(0, 20);
+}"""
+
+#: Code cells whose source is on the page (not removed, not folded) without the teaching tag.
+VISIBLE_CODE_JS = r"""() => Array.from(document.querySelectorAll('div.cell'))
+    .filter(c => !c.classList.contains('tag_teaching'))
+    .filter(c => Array.from(c.querySelectorAll('.cell_input')).some(i => i.getClientRects().length > 0))
+    .map(c => (c.querySelector('.cell_input').innerText || '').slice(0, 60))"""
+
+#: Figures without their own caption, captions on something that is not a figure's image, and tables
+#: without a caption.
+CAPTION_JS = r"""() => {
+    const out = [];
+    for (const f of document.querySelectorAll('article figure')) {
+        const caps = f.querySelectorAll(':scope > figcaption, :scope figcaption');
+        if (caps.length !== 1) out.push(`figure with ${caps.length} captions`);
+        if (f.querySelector('table')) out.push(`a figure caption on a table: ${f.innerText.slice(0, 60)}`);
+        if (!f.querySelector('img, svg')) out.push(`a figure without an image: ${f.innerText.slice(0, 60)}`);
+    }
+    for (const t of document.querySelectorAll('article table')) {
+        if (t.closest('.highlight, .linenodiv, dl.field-list')) continue;
+        const own = t.querySelector(':scope > caption');
+        if (!own || !own.innerText.trim()) out.push(`table without a caption: ${t.innerText.slice(0, 60)}`);
+    }
+    for (const img of document.querySelectorAll('article .cell_output img')) {
+        if (!img.closest('figure')) out.push(`an output figure without a caption`);
+    }
+    return out;
+}"""
+
+#: Displayed equations wider than the column they sit in.
+EQUATION_JS = r"""() => Array.from(document.querySelectorAll('mjx-container[display="true"]'))
+    .filter(c => c.getClientRects().length)
+    .filter(c => {
+        const m = c.querySelector('mjx-math');
+        const box = c.parentElement.getBoundingClientRect();
+        return m && (m.getBoundingClientRect().width > box.width + 1 || c.scrollWidth > c.clientWidth + 1);
+    })
+    .map(c => (c.closest('.math') || c).getAttribute('id') || c.innerText.slice(0, 40))"""
+
+
+def _reading_checks(page, rel):
+    problems = [f"{rel}: a word broken across lines: {w!r}" for w in page.evaluate(BROKEN_WORDS_JS)]
+    problems += [f"{rel}: text overflows its box: {o}" for o in page.evaluate(OVERFLOW_TEXT_JS)]
+    problems += [f"{rel}: code cell shown without the teaching tag: {c!r}" for c in page.evaluate(VISIBLE_CODE_JS)]
+    problems += [f"{rel}: a word of the project's history: {h!r}" for h in page.evaluate(HISTORY_JS)]
+    problems += [f"{rel}: {c}" for c in page.evaluate(CAPTION_JS)]
+    problems += [f"{rel}: displayed equation wider than the column: {e}" for e in page.evaluate(EQUATION_JS)]
+    return problems
+
+
 def test_scorecard_page_lists_claims(browser, site):
     page = browser.new_page(viewport=VIEWPORT)
-    page.goto(urljoin(site, "notebooks/07_scorecard.html"), wait_until="load")
+    page.goto(urljoin(site, "notebooks/08_scorecard.html"), wait_until="load")
     rows = page.locator("table.scorecard tbody tr").count()
     verdicts = page.evaluate("""() => Array.from(document.querySelectorAll('table.scorecard tbody tr'))
         .map(r => r.children[5].innerText.trim())""")

@@ -2,7 +2,7 @@
 
 Every function returns times measured in the same run (medians of repeats), so
 that their *ratios* mean something on a shared machine; none of them asserts a
-time. The workloads are the ones the design-core issue names: a linear spring
+time. The workloads are the design core's goals: a linear spring
 end to end (``design_spring`` plus reading its report), a 2 000-ratio gear sweep
 of a 300-sample gait cycle with velocity, voltage and elongation limits, a
 nonlinear spring of 50 segments at n = 3 000, batch throughput, and the peak

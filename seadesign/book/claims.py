@@ -19,7 +19,7 @@ import pandas as pd
 from . import reproduction as _r
 
 __all__ = ["Claim", "CLAIMS", "claims_table", "paper_value", "verdict", "Evidence", "evidence", "scorecard",
-           "VERDICTS", "get_claim"]
+           "VERDICTS", "get_claim", "winding_rise_at", "winding_rise_table"]
 
 #: The three verdicts (the only words a verdict can be).
 VERDICTS = ("reproduced", "not reproduced", "not computable")
@@ -50,7 +50,8 @@ class Claim:
     tests : str
         What the comparison tests: ``"method"`` (the design method on data it did not generate),
         ``"simulator"`` (how closely the simulated bench resembles the paper's hardware), or
-        ``"paper's inputs"`` (a number whose inputs the paper does not all state).
+        ``"paper's inputs"`` (a number whose inputs the paper does not all state), or ``"own inputs"``
+        (an identification that recovers what the simulator was given).
     frequency_hz : float or None
         Load frequency the claim is about (None: every frequency of the data, or none).
     condition : dict
@@ -73,8 +74,10 @@ class Claim:
 CLAIMS: tuple[Claim, ...] = (
     Claim("optimal_compliance", "optimal_compliance", "optimal compliance (eq. 9, measured trajectories)", 8.1,
           "mrad/(N·m)", ("abs", 0.05), "Sec. III-C, Fig. 7", "simulator"),
-    Claim("winding_change", "winding_change", "largest winding temperature change over all trials", 2.0, "K",
-          ("max", None), "Sec. III-A", "simulator"),
+    Claim("winding_change", "winding_change",
+          "largest winding temperature change in the experiments, at the paper's 1.25 A RMS", 2.0, "K",
+          ("max", None), "Sec. III-A", "paper's inputs",
+          condition=(("current_a", 1.25), ("duration_s", 600.0))),
     Claim("rms_current", "rms_current", "RMS current of the highest-current trajectory", 1.25, "A",
           ("rel", 0.10), "Sec. III-A, Fig. 5", "simulator"),
     Claim("hour_temperature", "hour_temperature", "winding temperature after an hour at the ActPack's current",
@@ -89,9 +92,9 @@ CLAIMS: tuple[Claim, ...] = (
     Claim("rms_eq13_1hz", "rms_eq13", "RMS error of eq. 13 (spring side)", 10.5, "mN·m", ("rel", 0.25),
           "Sec. III-B, Fig. 6", "simulator", frequency_hz=1.0),
     Claim("coulomb", "coulomb", "identified Coulomb friction µt", 0.036, "N·m", ("abs", 0.002), "Table I",
-          "method"),
+          "own inputs"),
     Claim("viscous", "viscous", "identified viscous friction b", 3.61, "mN·m·s/rad", ("abs", 0.4), "Table I",
-          "method"),
+          "own inputs"),
     Claim("fig7_convex", "fig7_convex", "measured energy convex in compliance", True, "", ("equal", None),
           "Sec. III-C, Fig. 7", "method"),
     Claim("fig7_minimum", "fig7_minimum", "eq. 9 optimum between the neighbours of the least-energy stack", True,
@@ -242,12 +245,76 @@ def _ours_optimal_compliance(ev: Evidence, c: Claim):
     return out
 
 
+def winding_rise_at(current_a: float, duration_s: float, actuator, thermal) -> float:
+    """Winding temperature rise [K] after ``duration_s`` at a constant ``current_a`` (eq. 6, Table I network).
+
+    Parameters
+    ----------
+    current_a : float
+        Constant RMS current [A].
+    duration_s : float
+        Duration [s].
+    actuator : ActuatorParams
+        Motor and transmission.
+    thermal : ThermalParams
+        Thermal network of the winding.
+    """
+    from ..thermal import winding_temperature_constant_current
+
+    return float(winding_temperature_constant_current(current_a, duration_s, actuator, thermal, n_points=2).max_rise_k)
+
+
+def winding_rise_table(current_a: float, actuator, thermal, durations_s=(10.0, 600.0, 1200.0, 3600.0)) -> dict:
+    """The winding rise at ``current_a`` after each duration, the steady rise and when a 2 K rise is reached.
+
+    Parameters
+    ----------
+    current_a : float
+        Constant RMS current [A].
+    actuator : ActuatorParams
+        Motor and transmission.
+    thermal : ThermalParams
+        Thermal network of the winding.
+    durations_s : sequence of float
+        Durations to evaluate [s].
+
+    Returns
+    -------
+    dict
+        ``rise_k`` ({duration [s]: rise [K]}), ``steady_k`` (steady rise [K]) and ``time_to_2k_s``
+        (the time at which the rise reaches 2 K [s]; inf if it never does).
+    """
+    from ..thermal import steady_state_temperature
+
+    rises = {float(d): winding_rise_at(current_a, d, actuator, thermal) for d in durations_s}
+    steady = steady_state_temperature(current_a, actuator, thermal)[0] - thermal.ambient_temperature_c
+    t2 = math.inf
+    if steady > 2.0:
+        lo, hi = 0.0, 10.0
+        while winding_rise_at(current_a, hi, actuator, thermal) < 2.0:
+            lo, hi = hi, 2 * hi
+        for _ in range(40):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if winding_rise_at(current_a, mid, actuator, thermal) < 2.0 else (lo, mid)
+        t2 = hi
+    return {"rise_k": rises, "steady_k": float(steady), "time_to_2k_s": t2}
+
+
 def _ours_winding_change(ev: Evidence, c: Claim):
     per = ev.thermal["per_trial"]
-    true = per["true_max_change_k"].max() if "true_max_change_k" in per else float("nan")
-    return [(None, float(per["max_change_k"].max()),
-             f"eq. 6 on the measured current of all {len(per)} trials (each at most {per.duration_s.max():.1f} s); "
-             f"the simulated winding itself rose at most {true:.3f} K")]
+    cond = dict(c.condition)
+    i, d = cond["current_a"], cond["duration_s"]
+    w = winding_rise_table(i, ev.actuator, ev.thermal_params, (10.0, d, 1200.0))
+    r = w["rise_k"]
+    reach = (f"it reaches 2 K after {w['time_to_2k_s'] / 60:.0f} min and {w['steady_k']:.2f} K at steady state, so "
+             f"the claim holds for experiments shorter than {w['time_to_2k_s'] / 60:.0f} min at this current"
+             if math.isfinite(w["time_to_2k_s"]) else f"the steady rise is {w['steady_k']:.2f} K")
+    return [(None, r[d],
+             f"eq. 6 with Table I's network at {i:g} A RMS for {d / 60:g} min (the paper gives neither the length "
+             f"of its experiments nor their current traces; {d / 60:g} min is our assumption): {1e3 * r[10.0]:.0f} mK "
+             f"after 10 s, {r[1200.0]:.2f} K after 20 min; {reach}. The simulated trials (at most "
+             f"{per.duration_s.max():.1f} s each) warm the winding by only {1e3 * per['max_change_k'].max():.0f} mK, "
+             "a check that cannot fail")]
 
 
 def _ours_rms_current(ev: Evidence, c: Claim):
@@ -300,7 +367,9 @@ def _ours_coulomb(ev: Evidence, c: Claim):
     truth = ev.truth.get("coulomb_kinetic_nm")
     note = f"least squares on eq. 13, ± {fit.coulomb_std_nm:.4f} (1σ)"
     if truth is not None:
-        note += f"; the simulated bench's kinetic friction is {truth:g} N·m (manifest), so this checks the identification"
+        note += (f". The simulated bench's friction was set from Table I (kinetic {truth:g} N·m, manifest), so this "
+                 "recovers the simulator's own input: it tests the identification (least squares on eq. 13 through "
+                 "noise, stiction and unmodelled inertia), not whether Table I describes the paper's hardware")
     return [(None, float(fit.coulomb_nm), note)]
 
 
@@ -310,7 +379,9 @@ def _ours_viscous(ev: Evidence, c: Claim):
     note = "least squares on eq. 13 (the transmission's share; Table I lumps motor and transmission)"
     if tr is not None:
         note += (f"; simulated transmission {1e3 * tr:.2f}, motor "
-                 f"{1e3 * ev.truth.get('motor_viscous_nm_s_per_rad', float('nan')):.2f} mN·m·s/rad (manifest)")
+                 f"{1e3 * ev.truth.get('motor_viscous_nm_s_per_rad', float('nan')):.2f} mN·m·s/rad (manifest), set "
+                 "from Table I: the row recovers the simulator's own input (it tests the identification, not the "
+                 "hardware)")
     return [(None, 1e3 * float(fit.viscous_nm_s_per_rad), note)]
 
 

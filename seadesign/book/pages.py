@@ -10,6 +10,8 @@ stored outputs are stable) and its numbers in the prose are
 from __future__ import annotations
 
 import math
+import re
+from types import SimpleNamespace
 
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,7 +19,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-__all__ = ["BookSetup", "book_setup", "show", "glue_numbers", "format_table"]
+__all__ = ["BookSetup", "book_setup", "show", "glue_numbers", "format_table", "assumptions", "show_assumptions",
+           "temperature_text", "rise_text", "HUMAN_NAMES", "human"]
 
 
 @dataclass
@@ -103,6 +106,7 @@ def book_setup(P, bench: bool = True) -> BookSetup:
     from . import plotting
 
     plotting.use_style()
+    _TABLE_COUNTER[0] = 0
     out = BookSetup(output_dir=getattr(P, "output_dir", None))
     if not bench:
         return out
@@ -128,6 +132,8 @@ def _fmt(v, digits):
     if isinstance(v, (float, np.floating)):
         s = f"{float(v):.{digits}f}" if digits is not None else f"{float(v):.4g}"
         return "0" + s[2:] if s.startswith("-0") and float(s) == 0 else s.replace("-", "−")
+    if isinstance(v, str) and re.fullmatch(r"[A-Za-z0-9_]+", v) and ("_" in v or v in HUMAN_NAMES):
+        return human(v)  # a file stem, motor key or snake_case label: the reader's name
     return str(v)
 
 
@@ -149,8 +155,42 @@ def format_table(df: pd.DataFrame, digits=3) -> pd.DataFrame:
     return out
 
 
-def show(df: pd.DataFrame, digits=3, classes: str = ""):
+#: Human names of the gait files, motors and columns the chapters show (a file stem is never printed).
+HUMAN_NAMES = {
+    "walk_Winter": "walking (Winter)",
+    "run_Novacheck": "running (Novacheck)",
+    "stairAscent_Riener": "stair ascent (Riener)",
+    "stairDescent_Riener": "stair descent (Riener)",
+    "sitToStand_Roebroeck": "sit-to-stand (Roebroeck)",
+    "tmotor_u8_kv100_table_i": "T-motor U8 KV100 (Table I)",
+    "maxon_ec45flat_30w_36v": "maxon EC 45 flat 30 W, 36 V",
+    "maxon_ec45flat_50w_36v": "maxon EC 45 flat 50 W, 36 V",
+    "maxon_ec45flat_70w_36v": "maxon EC 45 flat 70 W, 36 V",
+    "maxon_ec4pole32_hd_220w_48v": "maxon EC-4pole 32 HD 220 W, 48 V",
+}
+
+
+def human(name) -> str:
+    """The reader's name of a gait file stem, motor key or snake_case label (unknown names: underscores as spaces).
+
+    Parameters
+    ----------
+    name : str
+        A key.
+    """
+    if not isinstance(name, str):
+        return name
+    return HUMAN_NAMES.get(name, name.replace("_", " "))
+
+
+_TABLE_COUNTER = [0]
+
+
+def show(df: pd.DataFrame, digits=3, classes: str = "", caption: str = ""):
     """Display a frame as an HTML table (no index, rounded numbers, fixed markup so stored outputs are stable).
+
+    The table sits in its own scroll box (a table wider than the column scrolls, never its words
+    broken), with its caption above it, numbered per page.
 
     Parameters
     ----------
@@ -160,12 +200,109 @@ def show(df: pd.DataFrame, digits=3, classes: str = ""):
         See :func:`format_table`.
     classes : str, default ''
         Extra CSS classes of the ``<table>`` (e.g. ``"scorecard"``).
+    caption : str, default ''
+        What the table shows (plain text).
     """
+    import html as _html
+
     from IPython.display import HTML, display
 
-    html = format_table(df, digits).to_html(index=False, escape=True, border=0,
-                                            classes=" ".join(["dataframe", "sd-table", classes]).strip())
-    display(HTML(html))
+    frame = format_table(df, digits)
+    frame = frame.rename(columns={c: human(c) for c in frame.columns})
+    table = frame.to_html(index=False, escape=True, border=0,
+                          classes=" ".join(["dataframe", "sd-table", classes]).strip())
+    if caption:
+        _TABLE_COUNTER[0] += 1
+        cap = (f'<caption><span class="sd-caption-number">Table {_TABLE_COUNTER[0]}.</span> '
+               f"{_html.escape(caption)}</caption>")
+        head, rest = table.split(">", 1)
+        table = f"{head}>\n  {cap}{rest}"
+    display(HTML(f'<div class="sd-table-wrap">{table}</div>'))
+
+
+def temperature_text(t_c: float, digits: int = 1) -> str:
+    """A winding temperature for the reader: ``"runaway (no steady state)"`` when eq. 6 has none (inf or beyond
+    the copper's 200 °C class), else the value in °C.
+
+    Parameters
+    ----------
+    t_c : float
+        Temperature [°C] (inf: thermal runaway; NaN: no thermal data).
+    digits : int, default 1
+        Decimals.
+    """
+    if t_c is None or (isinstance(t_c, float) and math.isnan(t_c)):
+        return "–"
+    if not math.isfinite(t_c) or t_c > 400.0:
+        return "runaway (no steady state)"
+    return f"{t_c:.{digits}f}"
+
+
+def rise_text(rise_k: float) -> str:
+    """A temperature rise for the reader: mK below 1 K, K above.
+
+    Parameters
+    ----------
+    rise_k : float
+        Rise [K].
+    """
+    return f"{1e3 * rise_k:.0f} mK" if abs(rise_k) < 1.0 else f"{rise_k:.2f} K"
+
+
+#: The assumptions a designing chapter may set, the paper's value of each (None: the paper sets none).
+_ASSUMPTIONS = (
+    ("actuator_preset", "actuator", "Table I", lambda v: "Table I" if v == "table_i" else str(v)),
+    ("gear_ratio", "gear ratio r [-]", "50", lambda v: f"{v:g}"),
+    ("body_mass_kg", "body mass [kg]", "– (bench load)", lambda v: f"{v:g}"),
+    ("joint", "joint (mix, variation, gear ratio)", "– (bench)", str),
+    ("activity_mix", "activity mix [share of cycles]", "– (one sinusoid)",
+     lambda v: ", ".join(f"{human(k)} {100 * w:.0f} %" for k, w in v.items())),
+    ("max_elongation_deg", "spring elongation limit [°]", "15", lambda v: f"{v:g}"),
+    ("max_motor_velocity_rpm", "motor velocity limit [rpm]", "2455", lambda v: f"{v:.0f}"),
+    ("supply_voltage_v", "supply voltage limit [V]", "36", lambda v: f"{v:.0f}"),
+    ("max_winding_temperature_c", "winding temperature limit [°C]", "–", lambda v: f"{v:g}"),
+    ("transmission_coulomb_nm", "transmission Coulomb friction [N·m]", "0.036", lambda v: f"{v:g}"),
+    ("gear_efficiency", "gear efficiency (efficiency sections) [-]", "– (friction model)", lambda v: f"{v:g}"),
+    ("ambient_temperature_c", "ambient temperature [°C]", "–", lambda v: f"{v:g}"),
+)
+
+
+def assumptions(P) -> pd.DataFrame:
+    """The design assumptions of a chapter, from its validated parameters, beside the paper's.
+
+    Parameters
+    ----------
+    P : types.SimpleNamespace
+        The chapter's validated parameters (:func:`~seadesign.book.runner.validate_parameters`).
+        The keyword names it was called with are read (a parameter the chapter does not set is left out).
+    """
+    rows = []
+    given = getattr(P, "_given", None) or vars(P)
+    for key, label, paper, fmt in _ASSUMPTIONS:
+        if key not in given:
+            continue
+        v = given[key]
+        if key == "actuator_preset" and not isinstance(v, str):
+            continue
+        rows.append({"assumption": label, "this chapter": fmt(v), "the paper": paper})
+    return pd.DataFrame(rows)
+
+
+def show_assumptions(P, **values):
+    """Show :func:`assumptions` as a captioned table (the same table on every page that designs).
+
+    Parameters
+    ----------
+    P : types.SimpleNamespace
+        The chapter's validated parameters.
+    **values
+        Parameters read from the chapter's variables instead (e.g. ``activity_mix=...`` before validation
+        turns it into loads).
+    """
+    given = dict(vars(P))
+    given.update(values)
+    show(assumptions(SimpleNamespace(_given=given)),
+         caption="The assumptions of this chapter's designs, beside the paper's (a dash: the paper sets none).")
 
 
 def glue_numbers(**values):

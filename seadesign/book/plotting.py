@@ -67,10 +67,13 @@ def plot_thermal(ax, result, rms_result, ambient_c: float, title: str = ""):
     title : str, default ''
         Axes title.
     """
-    ax.plot(result.time_s, result.winding_c - ambient_c, label="i_m (measured current)")
-    ax.plot(rms_result.time_s, rms_result.winding_c - ambient_c, "--", label="RMS(i_m)")
+    rise = np.asarray(result.winding_c) - ambient_c
+    rise_rms = np.asarray(rms_result.winding_c) - ambient_c
+    scale, unit = (1e3, "mK") if max(np.max(np.abs(rise)), np.max(np.abs(rise_rms))) < 1.0 else (1.0, "K")
+    ax.plot(result.time_s, scale * rise, label="i_m (measured current)")
+    ax.plot(rms_result.time_s, scale * rise_rms, "--", label="RMS(i_m)")
     ax.set_xlabel("time [s]")
-    ax.set_ylabel("winding temperature rise [K]")
+    ax.set_ylabel(f"winding temperature rise [{unit}]")
     ax.set_title(title)
     ax.legend(fontsize=8)
     return ax
@@ -175,7 +178,12 @@ def plot_figure7(axes, table: pd.DataFrame, curves: dict | None = None, optima: 
                             xytext=(8, 18), textcoords="offset points", color="C3", fontsize=8)
         ax.set_title(f"{f:g} Hz", fontsize=10)
         ax.set_ylabel("energy per cycle [J]")
-        ax.set_ylim(bottom=0)
+        # zoom on the stacks (a zero-based axis collapses the violins to ticks)
+        vals = np.concatenate([np.concatenate(data), conv.to_numpy()])
+        lo, hi = float(np.min(vals)), float(np.max(vals))
+        pad = 0.25 * (hi - lo) if hi > lo else 0.05 * abs(hi) + 1e-9
+        ax.set_ylim(lo - pad, hi + pad)
+        ax.set_xlim(min(xs) - 2 * width, max(xs) + 2 * width)
     axes[-1].set_xlabel("compliance α [mrad/(N·m)]")
     handles = [Patch(facecolor="C0", alpha=0.45, label="electrical ∫i·v dt per cycle (violin: min, mean, max)"),
                Line2D([], [], color="C1", marker="D", lw=1.4, label="eq. 9 of the measured trajectories (◆ per stack)"),

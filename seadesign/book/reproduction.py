@@ -366,10 +366,6 @@ def beyond_summary(actuator: ActuatorParams, body_mass_kg: float = 70.0, draws: 
     rigid = energy_convex(walk, act, 0.0)
     nl = atlas.nonlinear_gain(ankle, actuator.replace(gear_ratio=atlas.best_gear_ratio(ankle, actuator, ratios, limits)
                                                       ["best_ratio"]), limits)
-    knee_loads = {n: data.gait(n, "knee", body_mass_kg) for n in ("walk_Winter", "stairAscent_Riener")}
-    mix = atlas.activity_mix(knee_loads, {"walk_Winter": 0.7, "stairAscent_Riener": 0.3}, act, limits)
-    cross = mix["cross"].loc["walk_Winter only", "stairAscent_Riener"]
-    cross = "within every limit" if cross == "ok" else f"exceeds the {cross} limit"
     var = atlas.variation_study(data.gait("walk_Winter", "knee", 1.0), act, limits, body_mass_kg, draws=draws,
                                 seed=seed)
     t = var["table"].set_index("design")
@@ -382,9 +378,6 @@ def beyond_summary(actuator: ActuatorParams, body_mass_kg: float = 70.0, draws: 
          f"{rigid:.2f} J rigid ({100 * (1 - lin.energy_convex_j / rigid):.0f} % less)"),
         ("nonlinear ankle spring, walking, 12 segments",
          f"{nl['saving_j']:.2f} J/cycle ({nl['saving_pct']:.1f} %) below the best linear spring"),
-        (f"knee: walking 70 % + stair ascent 30 % at r = {b['best_ratio']:.1f}",
-         f"mix optimum {1e3 * mix['design'].spring.compliance_rad_per_nm:.2f} mrad/(N·m); the walking-only optimum "
-         f"on stair ascent {cross}"),
         ("Monte Carlo violation rate (50–110 kg, cadence ±15 %, spring ±10 %, motor ±5 %)",
          f"nominal {t.loc['nominal', 'violation_pct']:.1f} %, robust {t.loc['robust', 'violation_pct']:.1f} % "
          f"({draws} draws)"),
