@@ -18,7 +18,7 @@ Every call goes through :func:`classify`, which records one outcome per call:
     a valid degenerate input (``valid=True``) refused.
 
 Warnings are errors inside the classifier (OpenCycleWarning is ignored where the
-call asked for ``allow_open=True``).
+call asked for ``allow_open=True``; PlausibilityWarning, advice on a valid value, always).
 
 Every case asserts on its own: a silent-wrong, unnamed-error or refused-valid outcome
 raises :class:`FuzzCaseFailed` (an ``AssertionError``) at the call, so the table test or
@@ -61,6 +61,7 @@ from seadesign import (atlas, baselines, data, design, energy, friction, model, 
 from seadesign.book import runner
 from seadesign.design import batch
 from seadesign.design import FEASIBILITY_RTOL, InfeasibleDesignError, SolverError, constraint_values, design_spring
+from seadesign.plausibility import PlausibilityWarning
 from seadesign.trajectories import LoadTrajectory, OpenCycleWarning
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -224,6 +225,8 @@ def classify(module, label, fn, /, *args, check=None, valid=False, names=None, i
         warnings.simplefilter("error")
         warnings.filterwarnings("ignore", category=DeprecationWarning)
         warnings.filterwarnings("ignore", category=PendingDeprecationWarning)
+        # advice on a valid value ("rpm?"), tested in its own module; not an error of the call
+        warnings.filterwarnings("ignore", category=PlausibilityWarning)
         if ignore_open or kw.get("allow_open") is True:
             warnings.filterwarnings("ignore", category=OpenCycleWarning)
         try:
