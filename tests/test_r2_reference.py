@@ -316,3 +316,22 @@ def test_thermal_ceiling_is_the_winding_temperature():
         thermal.winding_temperature([0.0, 1.0, 1.0], [0.0, 0.0, 0.0], ACT, THERM)
     one = thermal.winding_temperature([0.0], [3.0], ACT, THERM)  # one sample: the initial state
     assert one.winding_c.tolist() == [THERM.ambient_temperature_c]
+
+
+def test_constant_current_trace_starts_at_zero_and_matches_the_reference():
+    res = thermal.winding_temperature_constant_current(5.0, 600.0, ACT, THERM, n_points=4)
+    np.testing.assert_allclose(res.time_s, [0.0, 200.0, 400.0, 600.0], rtol=0, atol=0)
+    ref = _ref_thermal(res.time_s, np.full(4, 5.0), ACT, THERM)
+    np.testing.assert_allclose(res.winding_c - THERM.ambient_temperature_c, ref[:, 0], rtol=1e-9)
+
+
+def test_steady_state_above_the_ceiling_is_runaway_by_name():
+    """A steady state that exists (denominator > 0) but lies above MODEL_CEILING_C is runaway too."""
+    th = THERM.replace(copper_coefficient_per_k=1e-6)  # almost no runaway current limit
+    i = 40.0
+    g = i**2 * ACT.resistance_ohm * (th.r_wh_k_per_w + th.r_ha_k_per_w)
+    assert 1 - th.copper_coefficient_per_k * g > 0 and th.ambient_temperature_c + g > thermal.MODEL_CEILING_C
+    with pytest.raises(ThermalRunawayError, match="current_a=40.0"):
+        thermal.steady_state_temperature(i, ACT, th)
+    with pytest.raises(ValueError, match="current_a"):
+        thermal.steady_state_temperature(-1.0, ACT, th)
