@@ -197,9 +197,9 @@ def test_energy_without_regeneration(act):
         p = motor_torque_nm(WALK, act, alpha) ** 2 / act.motor_constant_nm_per_sqrt_w**2 + motor_torque_nm(
             WALK, act, alpha) * motor_velocity_rad_per_s(WALK, act, alpha)
         assert nr == pytest.approx(WALK.dt_s * float(np.sum(np.clip(p, 0, None))), rel=1e-12)
-    d = design_spring([WALK, STAIRS], act, weights=[2.0, 1.0])
-    assert d.energy_no_regen_j == pytest.approx(2 * energy_no_regen(WALK, act, d.spring)
-                                                + energy_no_regen(STAIRS, act, d.spring), rel=1e-12)
+    d = design_spring([WALK, STAIRS], act, weights=[2.0, 1.0])  # weights normalised: a weighted mean per cycle
+    assert d.energy_no_regen_j == pytest.approx((2 * energy_no_regen(WALK, act, d.spring)
+                                                 + energy_no_regen(STAIRS, act, d.spring)) / 3, rel=1e-12)
     assert all("energy_no_regen_j" in r for r in d.per_task)
 
 

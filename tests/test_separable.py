@@ -68,6 +68,7 @@ def _rigid_peak(trajs, part):
 def _reference(trajs, weights, b, *, tol=0.0, frictionless=False, lower=0.0, upper=None, v_peak=None, v_rms=None,
                e_max=None, torque=None, voltage=None):
     """The design program written directly from the per-sample arrays; returns (status, value, compliances)."""
+    weights = [w / sum(weights) for w in weights]  # design_spring's energies are a weighted mean per cycle
     m = b.size - 1
     x = cp.Variable(m)
     scales = [1.0] if tol == 0 else [1 - tol, 1 + tol]

@@ -36,7 +36,7 @@ from .constraints import ElongationLimit, VelocityLimit, sample_intervals
 from .core import build_constraints
 from .errors import InfeasibleDesignError, SolverError
 from .exact import argmin_sorted_batch, argmin_sorted_ranges
-from .problem import as_tasks, compliance_bounds, resolve_breakpoints
+from .problem import as_tasks, compliance_bounds, normalised, resolve_breakpoints
 from .report import FEASIBILITY_RTOL
 from .segmentation import segmentation
 
@@ -145,12 +145,12 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
                       max_torque_nm=max_torque_nm, max_voltage_v=max_voltage_v, max_current_a=max_current_a)
         if as_int("segments", segments, minimum=1) != 1 or breakpoints_nm is not None:
             raise ValueError("design_gear_ratios(model='true') designs linear springs (segments=1)")
-        return _true_model(as_tasks(traj, weights), actuator, r, limits, *compliance_bounds(
+        return _true_model(normalised(as_tasks(traj, weights)), actuator, r, limits, *compliance_bounds(
             min_compliance_rad_per_nm, max_compliance_rad_per_nm))
     if actuator.gear_load_coulomb_fraction:
         raise ValueError("design_gear_ratios: a direction-dependent gear efficiency (gear_load_coulomb_fraction > 0) "
                          "is not vectorised; use design_spring per ratio")
-    tasks = as_tasks(traj, weights)
+    tasks = normalised(as_tasks(traj, weights))  # energies are a weighted mean per cycle, as design_spring's
     if any(t.actuator is not None for t in tasks):
         raise ValueError("design_gear_ratios: tasks with their own actuator are not supported; pass one actuator")
     lower, upper = compliance_bounds(min_compliance_rad_per_nm, max_compliance_rad_per_nm)

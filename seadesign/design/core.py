@@ -24,7 +24,7 @@ from ..springs import LinearSpring, as_spring
 from .constraints import ElongationLimit, PowerBound, TorqueLimit, VelocityLimit, VoltageLimit
 from .drive_limits import CurrentLimit, InductiveVoltageLimit, RmsCurrentLimit, winding_temperature_limit
 from .objectives import parse_objective
-from .problem import DesignProblem, as_tasks, compliance_bounds, resolve_breakpoints
+from .problem import DesignProblem, as_tasks, compliance_bounds, normalised, resolve_breakpoints
 from .solvers import Request, dispatch
 from .report import FEASIBILITY_RTOL, SpringDesign, constraint_table
 
@@ -194,8 +194,8 @@ def design_spring(
     Parameters
     ----------
     traj : LoadTrajectory, Task, or sequence of them
-        The task(s). With several, the objective is their weighted sum and
-        every constraint holds for every task.
+        The task(s). With several, the objective is their weighted mean (the weights are
+        normalised to sum to 1, as a share of the cycles) and every constraint holds for every task.
     actuator : ActuatorParams
         Motor and transmission (a :class:`Task` may carry its own).
     objective : str, tuple or dict, default "energy"
@@ -207,7 +207,7 @@ def design_spring(
         1 for a linear spring; ``m > 1`` for a piecewise-linear spring with
         ``m`` torque segments.
     weights : sequence of float, optional
-        Task weights (overrides those of :class:`Task` objects).
+        Task weights (overrides those of :class:`Task` objects), normalised to sum to 1 for ``aggregate="sum"``.
     breakpoints_nm : array_like, optional
         Torque breakpoints of the segments (``segments + 1`` increasing
         values); equal widths over the torque range and zero by default.
@@ -314,6 +314,8 @@ def design_spring(
         raise TypeError(f"actuator must be an ActuatorParams, got {type(actuator).__name__}")
     tasks = as_tasks(traj, weights)
     obj = parse_objective(objective)
+    if aggregate == "sum":  # a weight is a task's share of the cycles: energies are a weighted mean per cycle
+        tasks = normalised(tasks)
     segments = as_int("segments", segments, minimum=1)
     if segments > MAX_SEGMENTS:
         raise ValueError(f"segments must be at most {MAX_SEGMENTS}, got {segments}")

@@ -40,8 +40,8 @@ class Task:
         The task's load motion and torque.
     weight : float, default 1
         Weight of its energy in the objective (e.g. the share of time spent
-        walking); weights need not sum to one. A weight of 0 keeps the task's
-        constraints but not its energy.
+        walking); weights need not sum to one: a design normalises them (a weighted
+        mean). A weight of 0 keeps the task's constraints but not its energy.
     actuator : ActuatorParams, optional
         An actuator for this task only (e.g. a scenario with perturbed motor
         constants); the design's actuator otherwise.
@@ -72,7 +72,7 @@ def as_tasks(traj, weights=None) -> list[Task]:
     traj : LoadTrajectory, Task or sequence of them
         The task(s).
     weights : sequence of float, optional
-        One weight per task (overrides the tasks' own).
+        One weight per task (overrides the tasks' own); see :func:`normalised`.
     """
     if weights is None and type(traj) is LoadTrajectory:  # the common call: the trajectory's own task (cached)
         task = traj.__dict__.get("_task")
@@ -108,6 +108,20 @@ def as_tasks(traj, weights=None) -> list[Task]:
     if sum(t.weight for t in tasks) <= 0:
         raise ValueError("weights must not all be zero")
     return tasks
+
+
+def normalised(tasks: list) -> list:
+    """The tasks with weights scaled to sum to 1: a weighted *mean* of energy per cycle (the designs' convention).
+
+    Parameters
+    ----------
+    tasks : list of Task
+        From :func:`as_tasks`.
+    """
+    total = sum(t.weight for t in tasks)
+    if total == 1.0:
+        return tasks
+    return [Task(t.trajectory, t.weight / total, t.actuator, t.name) for t in tasks]
 
 
 def default_breakpoints(tasks_or_traj, segments: int) -> np.ndarray:
