@@ -244,15 +244,18 @@ def _true_model(tasks, actuator, r, limits, lower, upper) -> BatchDesigns:
         act = actuator.replace(gear_ratio=float(g))
         cons = build_constraints(act, **limits)
         try:
-            x, _ = true_model.solve(DesignProblem(tasks, act, 1, None, [1.0], "sum"), cons, lower, upper)
+            x, value, table, kernel, size = true_model.solve_checked(DesignProblem(tasks, act, 1, None, [1.0], "sum"),
+                                                                     cons, lower, upper)
         except InfeasibleDesignError as exc:
             conflicts.append(tuple(exc.conflicts))
             active.append(())
             continue
-        table = true_model.limits_with_friction(tasks, act, cons, x)
         if not all(v <= b * (1 + FEASIBILITY_RTOL) for v, b in table.values()):
             raise SolverError(f"design_gear_ratios: the true-model optimum at gear ratio {g:g} violates a limit "
                               "with friction kept", "infeasible_result")
+        if not abs(kernel - value) <= 1e-9 * size + 1e-300:
+            raise SolverError(f"design_gear_ratios: at gear ratio {g:g} the true-model solver's eq. 8 ({value!r} J) "
+                              f"differs from the model's ({kernel!r} J)", "inconsistent")
         feasible[k] = True
         conflicts.append(())
         active.append(tuple(n for n, (v, b) in table.items() if v >= b * (1 - 1e-6)))

@@ -158,19 +158,7 @@ def _run_true(req):
 
     t0 = time.perf_counter()
     problem = DesignProblem(req.tasks, req.actuator, 1, None, req.scales, "sum")
-    weights = [sc.weight for sc in problem.scenarios]
-
-    def evaluate(x):  # the model's kernels, not the solver's sums: every limit with friction kept, and eq. 8
-        return true_model.evaluate_with_friction(req.tasks, req.actuator, req.constraints, float(x), req.scales,
-                                                 weights=weights)
-
-    # the optimum without the per-sample peak limits; where it meets them exactly, it is the optimum with them
-    quadratic = [c for c in req.constraints if true_model.is_quadratic_limit(c)]
-    x, value = true_model.solve(problem, quadratic, req.lower, req.upper)
-    table, kernel, scale = evaluate(x)
-    if len(quadratic) < len(req.constraints) and not all(v <= b for v, b in table.values()):
-        x, value = true_model.solve(problem, req.constraints, req.lower, req.upper)
-        table, kernel, scale = evaluate(x)
+    x, value, table, kernel, scale = true_model.solve_checked(problem, req.constraints, req.lower, req.upper)
     elapsed = time.perf_counter() - t0
     check_returned(table, x, x, req.lower, req.upper, "exact (true model)")
     if not abs(kernel - value) <= 1e-9 * scale + 1e-300:

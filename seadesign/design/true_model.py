@@ -49,7 +49,8 @@ from .drive_limits import CurrentLimit, RmsCurrentLimit, WindingTemperatureLimit
 from .errors import InfeasibleDesignError
 from .intervals import abs_affine_interval, feasible_set, minimize_pieces
 
-__all__ = ["COVERS", "covers", "is_quadratic_limit", "solve", "limits_with_friction", "evaluate_with_friction"]
+__all__ = ["COVERS", "covers", "is_quadratic_limit", "solve", "solve_checked", "limits_with_friction",
+           "evaluate_with_friction"]
 
 #: The constraint types this solver covers (a peak velocity norm, or the RMS of velocity).
 COVERS = (VelocityLimit, TorqueLimit, VoltageLimit, ElongationLimit, CurrentLimit, RmsCurrentLimit,
@@ -334,6 +335,47 @@ def solve(problem, constraints, lower, upper):
         raise InfeasibleDesignError(
             "no linear spring meets every limit with friction kept (true model): " + ", ".join(names), names)
     return best[0], best[1]
+
+
+def solve_checked(problem, constraints, lower, upper):
+    """:func:`solve`, then the design evaluated by the model's kernels (the check every true-model design passes).
+
+    The optimum without the per-sample peak limits comes first; where it meets them exactly it is
+    the optimum with them, and the feasible set is never built.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        The scenarios of a linear spring.
+    constraints : list of Constraint
+        Limits of the types in ``COVERS``.
+    lower, upper : float or None
+        Compliance bounds [rad/(N·m)].
+
+    Returns
+    -------
+    alpha : float
+        The optimal compliance [rad/(N·m)].
+    value : float
+        Eq. 8 by the solver's sums [J].
+    table : dict
+        Every limit with friction kept, by the kernels.
+    energy_j, magnitude_j : float
+        Eq. 8 and its magnitude by the kernels [J] (:func:`evaluate_with_friction`).
+    """
+    tasks = problem.tasks
+    weights = [sc.weight for sc in problem.scenarios]
+
+    def evaluate(x):
+        return evaluate_with_friction(tasks, problem.actuator, constraints, float(x), problem.scales, weights=weights)
+
+    quadratic = [c for c in constraints if is_quadratic_limit(c)]
+    x, value = solve(problem, quadratic, lower, upper)
+    table, energy, magnitude = evaluate(x)
+    if len(quadratic) < len(constraints) and not all(v <= b for v, b in table.values()):
+        x, value = solve(problem, constraints, lower, upper)
+        table, energy, magnitude = evaluate(x)
+    return x, value, table, energy, magnitude
 
 
 def limits_with_friction(tasks, actuator, constraints, spring, scales=(1.0,), fallback=None) -> dict:
