@@ -335,3 +335,19 @@ def test_steady_state_above_the_ceiling_is_runaway_by_name():
         thermal.steady_state_temperature(i, ACT, th)
     with pytest.raises(ValueError, match="current_a"):
         thermal.steady_state_temperature(-1.0, ACT, th)
+
+
+def test_parallel_series_path_keeps_the_trajectory_metadata_and_a_still_joint():
+    """Survivors of `make mutation` on parallel.py: the series path keeps periodic and label; a joint at rest
+    (every k_p gives the same energy) returns the lower bound of the search."""
+    tr = _harmonic_traj()
+    open_tr = LoadTrajectory(tr.time_s, tr.position_rad, tr.velocity_rad_per_s, tr.acceleration_rad_per_s2,
+                             tr.torque_nm, tr.torque_rate_nm_per_s, tr.torque_accel_nm_per_s2, periodic=False,
+                             label="open log")
+    sp = parallel.series_path_trajectory(open_tr, 30.0)
+    assert sp.periodic is False and sp.label == "open log"
+    n = 64
+    z = np.zeros(n)
+    still = LoadTrajectory(np.arange(n) / n, z, z, z, 3 * np.sin(2 * np.pi * np.arange(n) / n), z, z, periodic=True)
+    assert parallel.optimal_parallel_stiffness(still, ACT, 0.0) == 0.0
+    assert parallel.optimal_parallel_stiffness(still, ACT, 0.0, bounds_nm_per_rad=(5.0, None)) == 5.0
