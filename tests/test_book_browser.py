@@ -21,7 +21,7 @@ from urllib.parse import urljoin, urlparse
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-HTML = ROOT / "_build" / "html"
+HTML = Path(os.environ.get("SEADESIGN_BOOK_HTML", ROOT / "_build" / "html"))
 CHROMIUM = os.environ.get("SEADESIGN_CHROMIUM", "/usr/bin/chromium")
 
 pytestmark = pytest.mark.browser
@@ -196,7 +196,7 @@ BROKEN_WORDS_JS = r"""() => {
         const walker = document.createTreeWalker(box, NodeFilter.SHOW_TEXT);
         let node;
         while ((node = walker.nextNode())) {
-            const re = /\S+/g;
+            const re = /[^\s\-\u2010-\u2014\/]+/g;  // a word; a hyphen, dash or slash is a break point
             let m;
             while ((m = re.exec(node.data))) {
                 const r = document.createRange();
@@ -237,7 +237,8 @@ OVERFLOW_TEXT_JS = r"""() => {
 #: Code cells whose source is on the page (not removed, not folded) without the teaching tag.
 VISIBLE_CODE_JS = r"""() => Array.from(document.querySelectorAll('div.cell'))
     .filter(c => !c.classList.contains('tag_teaching'))
-    .filter(c => Array.from(c.querySelectorAll('.cell_input')).some(i => i.getClientRects().length > 0))
+    .filter(c => Array.from(c.querySelectorAll('.cell_input')).some(
+        i => !i.closest('details:not([open])') && i.getClientRects().length > 0 && i.innerText.trim()))
     .map(c => (c.querySelector('.cell_input').innerText || '').slice(0, 60))"""
 
 #: Figures without their own caption, captions on something that is not a figure's image, and tables
@@ -251,7 +252,8 @@ CAPTION_JS = r"""() => {
         if (!f.querySelector('img, svg')) out.push(`a figure without an image: ${f.innerText.slice(0, 60)}`);
     }
     for (const t of document.querySelectorAll('article table')) {
-        if (t.closest('.highlight, .linenodiv, dl.field-list')) continue;
+        // a table inside an API docstring (rendered from the package's source) has no caption of its own
+        if (t.closest('.highlight, .linenodiv, dl.field-list, dl.py dd')) continue;
         const own = t.querySelector(':scope > caption');
         if (!own || !own.innerText.trim()) out.push(`table without a caption: ${t.innerText.slice(0, 60)}`);
     }
@@ -269,7 +271,14 @@ EQUATION_JS = r"""() => Array.from(document.querySelectorAll('mjx-container[disp
         const box = c.parentElement.getBoundingClientRect();
         return m && (m.getBoundingClientRect().width > box.width + 1 || c.scrollWidth > c.clientWidth + 1);
     })
-    .map(c => (c.closest('.math') || c).getAttribute('id') || c.innerText.slice(0, 40))"""
+    .map(c => (c.closest('.math') || c).getAttribute('id') || c.innerText.replace(/\s+/g, '').slice(0, 40))"""
+
+
+#: Displayed equations wider than their box that do not scroll inside it.
+EQUATION_CUT_JS = r"""() => Array.from(document.querySelectorAll('mjx-container[display="true"]'))
+    .filter(c => c.getClientRects().length && c.scrollWidth > c.clientWidth + 1)
+    .filter(c => !['auto', 'scroll'].includes(getComputedStyle(c).overflowX))
+    .map(c => c.innerText.replace(/\s+/g, '').slice(0, 40))"""
 
 
 def _reading_checks(page, rel):
@@ -278,7 +287,11 @@ def _reading_checks(page, rel):
     problems += [f"{rel}: code cell shown without the teaching tag: {c!r}" for c in page.evaluate(VISIBLE_CODE_JS)]
     problems += [f"{rel}: a word of the project's history: {h!r}" for h in page.evaluate(HISTORY_JS)]
     problems += [f"{rel}: {c}" for c in page.evaluate(CAPTION_JS)]
-    problems += [f"{rel}: displayed equation wider than the column: {e}" for e in page.evaluate(EQUATION_JS)]
+    if not rel.startswith("book/api/"):
+        problems += [f"{rel}: displayed equation wider than the column: {e!r}" for e in page.evaluate(EQUATION_JS)]
+    else:  # the API pages' equations come from the package's docstrings: a wide one must scroll, never be cut
+        problems += [f"{rel}: displayed equation cut at the column's edge: {e!r}"
+                     for e in page.evaluate(EQUATION_CUT_JS)]
     return problems
 
 
@@ -287,7 +300,7 @@ def test_scorecard_page_lists_claims(browser, site):
     page.goto(urljoin(site, "notebooks/08_scorecard.html"), wait_until="load")
     rows = page.locator("table.scorecard tbody tr").count()
     verdicts = page.evaluate("""() => Array.from(document.querySelectorAll('table.scorecard tbody tr'))
-        .map(r => r.children[5].innerText.trim())""")
+        .map(r => r.children[4].innerText.trim())""")
     text = page.inner_text("body")
     page.close()
     from seadesign.book import claims

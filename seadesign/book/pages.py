@@ -132,9 +132,16 @@ def _fmt(v, digits):
     if isinstance(v, (float, np.floating)):
         s = f"{float(v):.{digits}f}" if digits is not None else f"{float(v):.4g}"
         return "0" + s[2:] if s.startswith("-0") and float(s) == 0 else s.replace("-", "−")
+    if isinstance(v, str) and v not in HUMAN_NAMES and _KEYWORD.fullmatch(v):
+        return _KEYWORD.sub(lambda m: m.group(1).replace("_", " "), v)
     if isinstance(v, str) and re.fullmatch(r"[A-Za-z0-9_]+", v) and ("_" in v or v in HUMAN_NAMES):
         return human(v)  # a file stem, motor key or snake_case label: the reader's name
+    if isinstance(v, str):  # a constraint keyword inside a sentence: its name without the unit suffix
+        return _KEYWORD.sub(lambda m: m.group(1).replace("_", " "), v)
     return str(v)
+
+
+_KEYWORD = re.compile(r"\b((?:max|min)_[a-z_]+?)(?:_rad_per_s|_rad_per_nm|_rad|_v|_a|_nm|_w|_c)?\b")
 
 
 def format_table(df: pd.DataFrame, digits=3) -> pd.DataFrame:
@@ -208,7 +215,8 @@ def show(df: pd.DataFrame, digits=3, classes: str = "", caption: str = ""):
     from IPython.display import HTML, display
 
     frame = format_table(df, digits)
-    frame = frame.rename(columns={c: human(c) for c in frame.columns})
+    frame = frame.rename(columns={c: human(c).replace("[mrad/Nm]", "[mrad/(N·m)]") if re.fullmatch(r"[A-Za-z0-9_]+", str(c))
+                                  else str(c).replace("[mrad/Nm]", "[mrad/(N·m)]") for c in frame.columns})
     table = frame.to_html(index=False, escape=True, border=0,
                           classes=" ".join(["dataframe", "sd-table", classes]).strip())
     if caption:
@@ -221,8 +229,8 @@ def show(df: pd.DataFrame, digits=3, classes: str = "", caption: str = ""):
 
 
 def temperature_text(t_c: float, digits: int = 1) -> str:
-    """A winding temperature for the reader: ``"runaway (no steady state)"`` when eq. 6 has none (inf or beyond
-    the copper's 200 °C class), else the value in °C.
+    """A winding temperature for the reader: ``"runaway (no steady state)"`` when eq. 6 has none (inf), the value
+    with "the winding burns" above 400 °C (far beyond any insulation class), else the value in °C.
 
     Parameters
     ----------
@@ -233,8 +241,10 @@ def temperature_text(t_c: float, digits: int = 1) -> str:
     """
     if t_c is None or (isinstance(t_c, float) and math.isnan(t_c)):
         return "–"
-    if not math.isfinite(t_c) or t_c > 400.0:
+    if not math.isfinite(t_c):
         return "runaway (no steady state)"
+    if t_c > 400.0:
+        return f"{t_c:.0f}: the winding burns (far beyond any insulation class)"
     return f"{t_c:.{digits}f}"
 
 

@@ -366,8 +366,14 @@ def beyond_summary(actuator: ActuatorParams, body_mass_kg: float = 70.0, draws: 
     rigid = energy_convex(walk, act, 0.0)
     nl = atlas.nonlinear_gain(ankle, actuator.replace(gear_ratio=atlas.best_gear_ratio(ankle, actuator, ratios, limits)
                                                       ["best_ratio"]), limits)
-    var = atlas.variation_study(data.gait("walk_Winter", "knee", 1.0), act, limits, body_mass_kg, draws=draws,
-                                seed=seed)
+    import warnings
+
+    from ..plausibility import PlausibilityWarning
+
+    with warnings.catch_warnings():  # the per-kilogram load (1 kg) is deliberate: the study scales it by mass
+        warnings.simplefilter("ignore", PlausibilityWarning)
+        per_kg = data.gait("walk_Winter", "knee", 1.0)
+    var = atlas.variation_study(per_kg, act, limits, body_mass_kg, draws=draws, seed=seed)
     t = var["table"].set_index("design")
     rows = [
         (f"knee, walking (Winter), {body_mass_kg:g} kg, Table I limits at r = {actuator.gear_ratio:g}",
