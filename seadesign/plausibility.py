@@ -164,7 +164,7 @@ def check_body_mass(body_mass_kg, *, name: str = "body_mass_kg", warn: bool = Tr
     lo, hi = BODY_MASS_RANGE_KG
     if m is not None and m > hi:
         out.append(f"{name}={m:g} is {m / 1e3:g} t, not a person's mass: grams? ({m:g} g = {m / 1e3:g} kg)")
-    elif m is not None and 0 < m < lo:
+    elif m is not None and 0 < m < lo and m != 1.0:  # 1 kg: the per-kg trajectory (torque per body mass), on purpose
         out.append(f"{name}={m:g} kg is below any person's mass (at least {lo:g} kg): tonnes or the wrong column?")
     return _emit(out, stacklevel) if warn else out
 

@@ -59,3 +59,12 @@ def test_minimize_pieces_takes_a_point_state_only_where_it_is_isolated():
     a0_high = np.array([0.0, 2.0, -5.0])
     x, v, k = minimize_pieces(breaks, state_of_point, 1.0, a1, a0_high, np.array([0.0]), np.array([10.0]))
     assert k == 0 and 1.0 - 1e-9 < x < 1.0 and v == pytest.approx(-3.0)
+
+
+def test_convex_scalar_min_brackets_a_minimiser_beyond_the_first_doubling():
+    """The open-ended search: where f(2h) >= f(h) the convex minimiser can lie in (h, 2h), not only below h."""
+    from seadesign.design.exact import convex_scalar_min
+
+    # the first bracket end is 10 x kink_scale = 1; the minimiser 1.5 lies between it and its double
+    assert convex_scalar_min(lambda a: (a - 1.5) ** 2, 0.0, INF, 0.1) == pytest.approx(1.5, rel=1e-9)
+    assert convex_scalar_min(lambda a: (a - 0.5) ** 2, 0.0, INF, 0.1) == pytest.approx(0.5, rel=1e-9)

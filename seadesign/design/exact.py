@@ -220,7 +220,8 @@ def convex_scalar_min(f, lo, hi, kink_scale: float) -> float:
     if not np.isfinite(hi):
         hi = max(lo, 0.0) + 10.0 * kink_scale
         for _ in range(200):  # a convex objective that still decreases here is unbounded below
-            if f(hi * 2) >= f(hi):
+            if f(hi * 2) >= f(hi):  # no longer decreasing: the convex minimiser lies below 2h, not below h
+                hi *= 2
                 break
             hi *= 2
         else:
