@@ -91,8 +91,11 @@ def candidate_actuator(m: Motor, gear_ratio: float, *, coulomb_friction_nm: floa
     """
     if m.max_speed_rad_per_s is None and "max_velocity_rad_per_s" not in transmission:
         transmission = {**transmission, "max_velocity_rad_per_s": "no_load"}  # the published speed it reaches
+    eta = as_positive("gear_efficiency", gear_efficiency)  # named as the caller knows it, not as "efficiency"
+    if eta > 1.0:
+        raise ValueError(f"gear_efficiency must be in (0, 1], got {gear_efficiency!r}")
     act = actuator_from_motor(m, gear_ratio, coulomb_friction_nm=coulomb_friction_nm, **transmission)
-    return act.with_gear_efficiency(gear_efficiency, direction_dependent)
+    return act.with_gear_efficiency(eta, direction_dependent)
 
 
 def _limits_for(m: Motor, act: ActuatorParams, limits, inductance: bool, extra: dict) -> tuple[dict, list]:

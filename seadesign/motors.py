@@ -271,8 +271,10 @@ def _check_consistency(m: Motor, fail) -> None:
 
 
 def catalogue_dir() -> Path:
-    """The folder of the shipped catalogue, ``data/motors/`` beside the package."""
-    return Path(__file__).resolve().parent.parent / "data" / "motors"
+    """The folder of the shipped catalogue, ``data/motors/`` (in the checkout or the installed package data)."""
+    from .data import data_path
+
+    return Path(data_path("motors"))
 
 
 def load_catalogue(path=None) -> dict[str, Motor]:

@@ -92,7 +92,18 @@ def _data_dir(name, v):
 
 PROJECT_ROOT = Path(__file__).resolve().parents[2]
 #: Folders no run may write into (at any depth): the data sets and the notebook sources.
-PROTECTED_DIRS = (PROJECT_ROOT / "data", PROJECT_ROOT / "notebooks")
+def _protected_dirs():
+    from ..data import data_root
+
+    dirs = [PROJECT_ROOT / "data", PROJECT_ROOT / "notebooks"]
+    try:  # the installed data too (site-packages/seadesign/_data in a wheel)
+        dirs.append(Path(data_root()))
+    except Exception:  # noqa: BLE001 - no installed data: the checkout's folders above
+        pass
+    return tuple(dict.fromkeys(dirs))
+
+
+PROTECTED_DIRS = _protected_dirs()
 
 
 def _refuse_protected(name, p: Path):
@@ -385,7 +396,22 @@ def validate_parameters(_create_dirs: bool = True, **values) -> SimpleNamespace:
     if "gear_ratio_max" in out and out["gear_ratio_max"] <= out.get("gear_ratio_min", 0):
         raise ValueError("parameter gear_ratio_max must exceed gear_ratio_min")
     _check_gait_names(out)
+    _check_gait_csv(out)
     return SimpleNamespace(**out)
+
+
+def _check_gait_csv(out):
+    """A user's ``gait_csv`` read in full for every joint the chapter uses, before any kernel starts."""
+    if out.get("gait_csv") is None:
+        return
+    from ..data import gait_trajectory
+
+    joints = list(out.get("joints", [])) + ([out["joint"]] if isinstance(out.get("joint"), str) else [])
+    for joint in dict.fromkeys(joints or ["knee", "ankle"]):
+        try:
+            gait_trajectory(out["gait_csv"], joint, out.get("body_mass_kg", 70.0))
+        except (TypeError, ValueError, KeyError) as exc:
+            raise ValueError(f"parameter gait_csv: {out['gait_csv']} cannot be used for the {joint}: {exc}") from None
 
 
 def notebook_paths(folder: Path | None = None) -> list[Path]:
