@@ -102,14 +102,14 @@ def energy_coefficients(traj: LoadTrajectory, actuator: ActuatorParams) -> Energ
     :math:`\\gamma_1 = -I_m\\ddot\\tau_l r - b_m\\dot\\tau_l r`,
     :math:`\\gamma_2 = I_m\\ddot q_l r + b_m\\dot q_l r - \\tau_l/r`, so that the
     friction-free motor torque is :math:`\\gamma_1\\alpha_s + \\gamma_2`: the slope and
-    offset of eq. 1 from :func:`seadesign.model.motor_affine`.
+    offset of eq. 1 from :func:`seadesign.affine.motor_affine`.
     """
     _check(traj, actuator)
     return coefficients_from_affine(traj, actuator, motor_affine(traj, actuator))
 
 
 def coefficients_from_affine(traj: LoadTrajectory, actuator: ActuatorParams, parts) -> EnergyCoefficients:
-    """:class:`EnergyCoefficients` from already computed :class:`~seadesign.model.MotorAffine` parts.
+    """:class:`EnergyCoefficients` from already computed :class:`~seadesign.affine.MotorAffine` parts.
 
     Parameters
     ----------
@@ -118,7 +118,7 @@ def coefficients_from_affine(traj: LoadTrajectory, actuator: ActuatorParams, par
     actuator : ActuatorParams
         Motor and transmission.
     parts : MotorAffine
-        :func:`seadesign.model.motor_affine` of ``traj`` and ``actuator``.
+        :func:`seadesign.affine.motor_affine` of ``traj`` and ``actuator``.
     """
     mu = _coulomb_level(traj.torque_nm, actuator, actuator.gear_ratio)  # μ_t, or μ_t + c_l|τ_l|/r per sample
     km2 = actuator.motor_constant_nm_per_sqrt_w**2

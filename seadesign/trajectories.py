@@ -228,7 +228,7 @@ class LoadTrajectory:
             arrays[name] = as_array(name, getattr(self, name), min_length=MIN_SAMPLES, max_abs=MAX_MAGNITUDE)
         same_length(**arrays)
         # one read-only (7, n) block whose rows are the fields: the last five are the channels
-        # that eqs. 7, 1 and 5 are linear in (seadesign.model.CHANNELS), a view without a copy
+        # that eqs. 7, 1 and 5 are linear in (seadesign.affine.CHANNELS), a view without a copy
         block = np.empty((len(self._ARRAYS), arrays["time_s"].size))
         for k, name in enumerate(self._ARRAYS):
             block[k] = arrays[name]

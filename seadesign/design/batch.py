@@ -2,7 +2,7 @@ r"""Many linear-spring designs at once: a trailing axis of gear ratios.
 
 For a linear spring every ingredient of the exact solver is a column
 operation: the affine parts of eqs. 7, 1 and 5 for ``K`` gear ratios are
-``(n, K)`` matrices (:func:`seadesign.model.motor_affine` with
+``(n, K)`` matrices (:func:`seadesign.affine.motor_affine` with
 ``gear_ratios``), eq. 9 is
 
 .. math:: E(\alpha) = \Delta t\sum_i\Big[\frac{(\tau_{0,i} + \tau_{1,i}\alpha)^2 + \mu_t^2}{k_m^2}

@@ -2,11 +2,11 @@ r"""A linear spring in one pass: the common design (one task, peak limits, eq. 9
 
 For a linear spring every quantity the design needs is linear in the five load
 channels :math:`X = (\dot q_l, \ddot q_l, \tau_l, \dot\tau_l, \ddot\tau_l)` (the last
-five rows of the trajectory's storage, :data:`seadesign.model.CHANNELS`):
+five rows of the trajectory's storage, :data:`seadesign.affine.CHANNELS`):
 
 * motor velocity (eq. 7), friction-free torque (eq. 1) and voltage (eq. 5) are
   ``offset + slope·α`` with ``offset = o @ X`` and ``slope = s @ X`` for coefficient
-  rows ``o, s`` that :func:`seadesign.model.affine_rows` gets by evaluating the
+  rows ``o, s`` that :func:`seadesign.affine.affine_rows` gets by evaluating the
   kernels on the channels' unit basis (cached per actuator);
 * the smooth part of eq. 9, :math:`a_2\alpha^2 + a_1\alpha + a_0`, is a set of inner
   products of such rows, hence quadratic forms of the trajectory's ``5 × 5`` Gram

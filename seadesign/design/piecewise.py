@@ -3,7 +3,7 @@ r"""A nonlinear spring in one pass: the common design (one task, peak limits, eq
 The nonlinear-spring counterpart of :mod:`seadesign.design.linear`. With the spring of eq. 10,
 sample :math:`i` sees the compliance of its segment :math:`s(i)`, and every quantity the
 design needs is linear in the five load channels :math:`X`
-(:data:`seadesign.model.CHANNELS`):
+(:data:`seadesign.affine.CHANNELS`):
 
 * eq. 9 split by segment, :math:`\sum_s f_s(\alpha_s)`, from the per-segment Gram
   matrices of :math:`X` and the kinks in (segment, z) order, both cached per trajectory and

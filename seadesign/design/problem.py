@@ -5,7 +5,7 @@ tolerance evaluates every task at :math:`(1 \pm x)\alpha`). It holds, once,
 every per-sample quantity the design needs in the form
 ``offset + slope * α_{s(i)}`` — motor velocity (eq. 7), acceleration, torque
 with friction neglected (eq. 1) and supply voltage (eq. 5), from
-:func:`seadesign.model.motor_affine` — and the coefficients of eq. 9.
+:func:`seadesign.affine.motor_affine` — and the coefficients of eq. 9.
 Trajectories are validated when they are built and trusted here.
 """
 

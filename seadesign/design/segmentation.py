@@ -8,7 +8,7 @@ and cached on the (immutable) trajectory:
 * the segment of each sample and the samples grouped by segment (for per-segment
   reductions such as the compliance box of the per-sample limits);
 * the per-segment Gram matrices :math:`G_s = \sum_{i\in s} X_iX_i^T` of the five load
-  channels :math:`X` (:data:`seadesign.model.CHANNELS`): eq. 9's smooth part of segment
+  channels :math:`X` (:data:`seadesign.affine.CHANNELS`): eq. 9's smooth part of segment
   :math:`s` is a quadratic form of :math:`G_s` for any actuator (the same map as the
   linear spring's, :mod:`seadesign.design.linear`), so the per-segment coefficients of a
   new actuator or gear ratio are one small matrix product;
@@ -53,7 +53,7 @@ class Segmentation:
     starts : ndarray of int
         Start of each non-empty segment's run in ``order`` (for ``ufunc.reduceat``).
     channels : ndarray, shape (5, n)
-        The load channels (:data:`seadesign.model.CHANNELS`) of the samples in ``order``.
+        The load channels (:data:`seadesign.affine.CHANNELS`) of the samples in ``order``.
     gram : ndarray, shape (m, 25)
         Per-segment Gram matrix of the load channels, flattened row-major [product of the channels' units].
     kink_z, kink_abs_rate : ndarray
