@@ -343,3 +343,24 @@ def test_gear_sweep_on_the_true_model_matches_design_spring_per_ratio():
         assert sweep.compliance_rad_per_nm[k] == d.compliance_rad_per_nm
         assert sweep.energy_exact_j[k] == pytest.approx(float(reference(traj, a, np.array([d.compliance_rad_per_nm]))
                                                             ["energy"][0]), rel=1e-9)
+
+
+def test_nonlinear_design_reports_its_limits_with_friction():
+    """A nonlinear (stand-in) design's friction-kept limits, against eqs. 7, 1 and 5 written out per sample."""
+    rng = np.random.default_rng(21)
+    traj = spring_like(rng, n=200)
+    act = sd.ActuatorParams.table_i().replace(coulomb_nm=0.1)
+    d = design_spring(traj, act, segments=6, max_velocity_rad_per_s=True, max_voltage_v=30.0, max_torque_nm=5.0)
+    a = d.spring.compliance_at(traj.torque_nm)  # each sample's segment compliance
+    r = act.gear_ratio
+    dq = r * (traj.velocity_rad_per_s - traj.torque_rate_nm_per_s * a)
+    ddq = r * (traj.acceleration_rad_per_s2 - traj.torque_accel_nm_per_s2 * a)
+    band = 1e-9 * r * np.max(np.abs(traj.velocity_rad_per_s))
+    tau = (act.inertia_kg_m2 * ddq + act.viscous_nm_s_per_rad * dq + act.coulomb_nm * np.where(np.abs(dq) <= band, 0,
+           np.sign(dq)) - traj.torque_nm / r)
+    volt = act.resistance_ohm * tau / act.torque_constant_nm_per_a + act.torque_constant_nm_per_a * dq
+    got = d.limits_with_friction
+    assert got["max_velocity_rad_per_s (peak)"][0] == pytest.approx(np.abs(dq).max(), rel=1e-12)
+    assert got["max_torque_nm"][0] == pytest.approx(np.abs(tau).max(), rel=1e-12)
+    assert got["max_voltage_v"][0] == pytest.approx(np.abs(volt).max(), rel=1e-12)
+    assert d.feasible_with_friction == all(v <= b * (1 + FEASIBILITY_RTOL) for v, b in got.values())
