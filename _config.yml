@@ -61,6 +61,6 @@ sphinx:
       - ["py:class", ".*"]
       # references in the package's docstrings to objects outside the documented API
       - ["py:mod", "pint|seadesign"]
-      - ["py:func", "(pandas|numpy)\\..*|paper_limits|pair_arrays|seadesign\\.motors\\.model_resistance_ohm"]
+      - ["py:func", "(pandas|numpy)\\..*|paper_limits|pair_arrays|normalised|seadesign\\.motors\\.model_resistance_ohm"]
       - ["py:attr", "Catalogue\\.rejected|SpringDesign\\.energy_exact_j|ImportedGait\\.(spread|cycles)|Motor\\.model_resistance_ohm"]
       - ["py:data", "PAIR_LIMITS"]
