@@ -27,7 +27,7 @@ from .errors import InfeasibleDesignError
 from .segmentation import segmentation
 
 __all__ = ["Task", "Scenario", "DesignProblem", "as_tasks", "default_breakpoints", "compliance_bounds",
-           "resolve_breakpoints"]
+           "resolve_breakpoints", "normalised"]
 
 
 @dataclass(frozen=True)
