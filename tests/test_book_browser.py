@@ -252,8 +252,8 @@ CAPTION_JS = r"""() => {
         if (!f.querySelector('img, svg')) out.push(`a figure without an image: ${f.innerText.slice(0, 60)}`);
     }
     for (const t of document.querySelectorAll('article table')) {
-        // a table inside an API docstring (rendered from the package's source) has no caption of its own
-        if (t.closest('.highlight, .linenodiv, dl.field-list, dl.py dd')) continue;
+        // a table in an API docstring (a module's or a member's, from the package's source) has no caption of its own
+        if (t.closest('.highlight, .linenodiv, dl.field-list, dl.py dd, section[id^="module-"]')) continue;
         const own = t.querySelector(':scope > caption');
         if (!own || !own.innerText.trim()) out.push(`table without a caption: ${t.innerText.slice(0, 60)}`);
     }
