@@ -2321,7 +2321,7 @@ def test_cli_runner_round2(tmp_path, stub_papermill):
     for key, v in [("n_compliances", 10**12), ("segments", 10**8), ("segments", ".nan"), ("gear_efficiency", 1.2)]:
         p = tmp_path / f"{key}.yml"
         p.write_text(f"01_modeling:\n  {key}: {v}\n" if key == "n_compliances" else f"04_optimization:\n  {key}: {v}\n"
-                     if key == "segments" else f"08_actuator:\n  {key}: {v}\n")
+                     if key == "segments" else f"07_actuator:\n  {key}: {v}\n")
         classify("runner", f"runner CLI {key}={v}", _cli, runner.main, [str(p), "--out", str(tmp_path / "o")],
                  tmp_path / "o", names=(key,), check=REFUSE)
 
