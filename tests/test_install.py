@@ -22,7 +22,7 @@ def _readme_python() -> str:
 @pytest.mark.slow
 def test_pip_install_in_a_fresh_venv_runs_the_readme_and_loads_the_data(tmp_path):
     if shutil.which("git") is None:
-        pytest.skip("git is needed to copy the committed tree")
+        pytest.fail("git is needed to copy the committed tree (the test clones it, as a user would)")
     copy = tmp_path / "seadesign-copy"
     subprocess.run(["git", "clone", "--quiet", "--depth", "1", f"file://{ROOT}", str(copy)], check=True,
                    capture_output=True, timeout=120)

@@ -188,8 +188,10 @@ def _motor_file(tmp_path, edit):
 @pytest.mark.parametrize("key", ["name", "manufacturer", "model", "part_number"])
 @pytest.mark.parametrize("value", [None, ["a", "b"], 3, ""])
 def test_motor_text_fields_are_checked_not_coerced(tmp_path, key, value):
-    if key == "part_number" and value is None:
-        pytest.skip("part_number may be absent (null)")
+    if key == "part_number" and value is None:  # a record may leave its part number out: null is accepted as absent
+        p = _motor_file(tmp_path, lambda raw: raw.__setitem__(key, value))
+        assert load_motor_file(p).part_number in (None, "")
+        return
     p = _motor_file(tmp_path, lambda raw: raw.__setitem__(key, value))
     with pytest.raises(MotorCatalogueError, match=rf"edited\.yaml, line \d+: motor .*field '{key}'"):
         load_motor_file(p)

@@ -107,8 +107,7 @@ def test_bad_arguments(design):
 def test_selection_spec_method():
     from seadesign.actuator import Selection
 
-    if not hasattr(Selection, "spec"):
-        pytest.skip("Selection.spec() is not added yet (seadesign/actuator.py: return spec_sheet(self, **options))")
+    assert hasattr(Selection, "spec")
     sel = design_actuator([gait("walk_Winter", "ankle")], ["tmotor_u8_kv100_table_i"], [50],
                           coulomb_friction_nm=0.036, progress=False)
     assert sel.spec().data["kind"] == "selection"

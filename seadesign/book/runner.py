@@ -95,11 +95,9 @@ PROJECT_ROOT = Path(__file__).resolve().parents[2]
 def _protected_dirs():
     from ..data import data_root
 
-    dirs = [PROJECT_ROOT / "data", PROJECT_ROOT / "notebooks"]
-    try:  # the installed data too (site-packages/seadesign/_data in a wheel)
-        dirs.append(Path(data_root()))
-    except Exception:  # noqa: BLE001 - no installed data: the checkout's folders above
-        pass
+    # the checkout's folders and the installed data (site-packages/seadesign/_data in a wheel; the same folder
+    # as data/ in a checkout); data_root() raises if the data are not installed, as every loader would
+    dirs = [PROJECT_ROOT / "data", PROJECT_ROOT / "notebooks", Path(data_root())]
     return tuple(dict.fromkeys(dirs))
 
 
