@@ -177,21 +177,27 @@ def _covers_one_pass_linear(req):
     return None
 
 
+def _one_pass(req, solve, spring_of, solver_name, unique_of):
+    """Run a one-pass path (``solve(trajectory, actuator)``); None when its cached structure does not apply."""
+    t0 = time.perf_counter()
+    task = req.tasks[0]
+    one = solve(task.trajectory, task.actuator or req.actuator)
+    if one is None:  # e.g. a load-dependent Coulomb level
+        return None
+    alpha, table, value, flat = one
+    elapsed = time.perf_counter() - t0
+    a = np.atleast_1d(alpha)
+    check_returned(table, float(np.min(a)), float(np.max(a)), req.lower, req.upper, "exact")
+    return SpringDesign(spring_of(alpha), req.objective.labels, task.weight * value, table, "exact", solver_name,
+                        "optimal", elapsed, req.tasks, req.actuator, unique_of(flat),
+                        constraint_list=req.constraints, scales=req.scales)
+
+
 def _run_one_pass_linear(req):
     from . import linear
 
-    t0 = time.perf_counter()
-    task = req.tasks[0]
-    one = linear.solve(task.trajectory, task.actuator or req.actuator, req.objective, req.constraints, req.lower,
-                       req.upper)
-    if one is None:  # its cached structure does not apply (e.g. a load-dependent Coulomb level)
-        return None
-    x, table, value, flat = one
-    elapsed = time.perf_counter() - t0
-    check_returned(table, x, x, req.lower, req.upper, "exact")
-    return SpringDesign(LinearSpring._trusted(x), req.objective.labels, task.weight * value, table, "exact",
-                        "piecewise-quadratic", "optimal", elapsed, req.tasks, req.actuator, not flat,
-                        constraint_list=req.constraints, scales=req.scales)
+    return _one_pass(req, lambda tr, act: linear.solve(tr, act, req.objective, req.constraints, req.lower, req.upper),
+                     LinearSpring._trusted, "piecewise-quadratic", lambda flat: not flat)
 
 
 def _covers_one_pass_nonlinear(req):
@@ -203,18 +209,10 @@ def _covers_one_pass_nonlinear(req):
 def _run_one_pass_nonlinear(req):
     from . import piecewise
 
-    t0 = time.perf_counter()
-    task = req.tasks[0]
-    one = piecewise.solve(task.trajectory, task.actuator or req.actuator, req.objective, req.constraints, req.lower,
-                          req.upper, req.breakpoints)
-    if one is None:
-        return None
-    alpha, table, value, flat = one
-    elapsed = time.perf_counter() - t0
-    check_returned(table, float(np.min(alpha)), float(np.max(alpha)), req.lower, req.upper, "exact")
-    return SpringDesign(PiecewiseLinearSpring._trusted(req.breakpoints, alpha), req.objective.labels,
-                        task.weight * value, table, "exact", "separable", "optimal", elapsed, req.tasks, req.actuator,
-                        False if flat else None, constraint_list=req.constraints, scales=req.scales)
+    return _one_pass(req, lambda tr, act: piecewise.solve(tr, act, req.objective, req.constraints, req.lower, req.upper,
+                                                          req.breakpoints),
+                     lambda alpha: PiecewiseLinearSpring._trusted(req.breakpoints, alpha), "separable",
+                     lambda flat: False if flat else None)
 
 
 def _covers_exact_linear(req):

@@ -39,6 +39,8 @@ jumps at every kink, so its derivative is impulsive (see :mod:`~seadesign.design
 from __future__ import annotations
 
 import math
+from functools import cached_property
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -166,6 +168,16 @@ class _Block:
         a0 = self.w * float(np.sum(c * c / self.km2 + c * self.u))
         return a1, a0
 
+    @cached_property
+    def _events(self):
+        """Each event's sample channels and Coulomb offset before and after it (entering: below → 0; leaving: 0 → above)."""
+        i = self.win.moving
+        s_from = np.concatenate((self.win.below, np.zeros(i.size)))
+        s_to = np.concatenate((np.zeros(i.size), -self.win.below))
+        mu2, T02, T12, u2, v2 = (np.concatenate((x[i], x[i])) for x in (self.mu, self.T0, self.T1, self.u, self.v))
+        return SimpleNamespace(mu=mu2, T1=T12, u=u2, v=v2, ds=s_to - s_from, c_from=T02 + mu2 * s_from,
+                               c_to=T02 + mu2 * s_to)
+
     def energy_deltas(self):
         r"""Change of ``(a1, a0)`` at each event, in the windows' sorted order.
 
@@ -173,16 +185,9 @@ class _Block:
         :math:`\mu_i(s' - s)`, hence :math:`a_1` by :math:`w\mu_i\Delta s(2T_{1,i}/k_m^2 + v_i)` and
         :math:`a_0` by :math:`w(c'^2 - c^2)/k_m^2 + w\mu_i\Delta s\,u_i`.
         """
-        i = self.win.moving
-        mu, T0, T1, u, v = self.mu[i], self.T0[i], self.T1[i], self.u[i], self.v[i]
-        s_from = np.concatenate((self.win.below, np.zeros(i.size)))  # entering: below → 0; leaving: 0 → above
-        s_to = np.concatenate((np.zeros(i.size), -self.win.below))
-        mu2, T02, T12, u2, v2 = (np.concatenate((x, x)) for x in (mu, T0, T1, u, v))
-        ds = s_to - s_from
-        c_from, c_to = T02 + mu2 * s_from, T02 + mu2 * s_to
-        d1 = self.w * mu2 * ds * (2.0 * T12 / self.km2 + v2)
-        d0 = self.w * ((c_to * c_to - c_from * c_from) / self.km2 + mu2 * ds * u2)
-        o = self.win.order
+        e, o = self._events, self.win.order
+        d1 = self.w * e.mu * e.ds * (2.0 * e.T1 / self.km2 + e.v)
+        d0 = self.w * ((e.c_to * e.c_to - e.c_from * e.c_from) / self.km2 + e.mu * e.ds * e.u)
         return d1[o], d0[o]
 
     def rms(self):
@@ -190,15 +195,9 @@ class _Block:
         f = 1.0 / (self.n * self.kt * self.kt)
         c = self.T0 + self.mu * self.s0
         c1, c0 = 2.0 * f * float(np.sum(self.T1 * c)), f * float(np.sum(c * c))
-        i = self.win.moving
-        mu, T0, T1 = self.mu[i], self.T0[i], self.T1[i]
-        s_from = np.concatenate((self.win.below, np.zeros(i.size)))
-        s_to = np.concatenate((np.zeros(i.size), -self.win.below))
-        mu2, T02, T12 = (np.concatenate((x, x)) for x in (mu, T0, T1))
-        c_from, c_to = T02 + mu2 * s_from, T02 + mu2 * s_to
-        o = self.win.order
-        d1 = (2.0 * f * T12 * (c_to - c_from))[o]
-        d0 = (f * (c_to * c_to - c_from * c_from))[o]
+        e, o = self._events, self.win.order
+        d1 = (2.0 * f * e.T1 * (e.c_to - e.c_from))[o]
+        d0 = (f * (e.c_to * e.c_to - e.c_from * e.c_from))[o]
         return (f * float(np.sum(self.T1 * self.T1)), np.concatenate(([c1], c1 + np.cumsum(d1))),
                 np.concatenate(([c0], c0 + np.cumsum(d0))))
 
