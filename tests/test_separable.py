@@ -187,6 +187,9 @@ def _check(trajs, weights, b, **lim):
     a2 = _curvature(trajs, weights, b, lim.get("tol", 0.0))
     if np.all(a2 > 0):  # strictly convex: the optimum is unique, and strong convexity bounds the distance to it
         # f(y) - f(α*) >= Σ_s a2_s (y_s - α*_s)² for a feasible y: CVXPY's point is as close as its objective allows
+        # CVXPY's point can sit a round-off below its lower bound (-4e-15 seen): project it onto the box first,
+        # which only brings it nearer the feasible set and leaves the bound below valid
+        ref_alpha = np.clip(ref_alpha, lim.get("lower") or 0.0, lim.get("upper") if lim.get("upper") is not None else np.inf)
         d = alpha - ref_alpha
         # (CVXPY's point meets its constraints only to ~1e-9 relative; a point outside the feasible set by that much
         # can lie below the constrained optimum by its multiplier times the violation: allowed for by 1e-9·|f|)
