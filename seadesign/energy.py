@@ -13,7 +13,7 @@ import numpy as np
 
 from ._checks import MAX_MAGNITUDE, as_array, as_bool, as_float, as_positive, same_length
 from .model import (_check, _coulomb_level, _real, compliance_samples, coulomb_level_nm, electrical_power_w, electrical_power_w_kernel, eq1_torque_nm,
-                    eq7_motor_velocity, motor_acceleration, motor_affine, motor_velocity_rad_per_s,
+                    eq7_motor_velocity, motor_acceleration, motor_affine, motor_current_a, motor_velocity_rad_per_s,
                     standstill_threshold_rad_per_s, velocity_sign)
 from .parameters import ActuatorParams
 from .trajectories import LoadTrajectory
@@ -25,6 +25,7 @@ __all__ = [
     "energy_exact",
     "energy_convex",
     "energy_no_regen",
+    "inductive_power_w",
     "energy_frictionless",
     "approximation_gap",
     "electrical_energy_per_cycle",
@@ -276,8 +277,48 @@ def _eq8(power_w, dt_s, regenerate: bool = True) -> float:
     return float(dt_s * np.sum(power_w if regenerate else np.maximum(power_w, 0.0)))
 
 
-def energy_no_regen(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> float:
-    """Motor energy when the driver cannot return energy to the supply [J].
+def inductive_power_w(traj: LoadTrajectory, actuator: ActuatorParams, spring, winding_inductance_h: float) -> np.ndarray:
+    r"""Power into the winding inductance, :math:`L\,i_m\,di_m/dt` [W], per sample.
+
+    Parameters
+    ----------
+    traj : LoadTrajectory
+        The load, periodic (one whole cycle).
+    actuator : ActuatorParams
+        Motor and transmission.
+    spring : LinearSpring, PiecewiseLinearSpring or float
+        The series spring (a number is a linear compliance [rad/(N·m)]).
+    winding_inductance_h : float
+        Winding inductance :math:`L` [H], non-negative.
+
+    Notes
+    -----
+    The current is eq. 1's :math:`i_m = \tau_m/k_t` with the transmission's Coulomb friction
+    neglected, and :math:`di_m/dt` its spectral derivative up to the trajectory's bandwidth
+    (:func:`~seadesign.design.drive_limits.bandwidth_harmonic`), as in the voltage limit with
+    inductance. With the Coulomb step kept the current jumps at every motor reversal, so
+    :math:`L\,di_m/dt` would be impulsive; the energy of those jumps, :math:`L\,\Delta(i_m^2)/2`
+    each, is left out here (said so wherever this power is used). Over a period this power
+    integrates to zero (the inductance stores and returns); it matters only where the driver
+    cannot regenerate (:func:`energy_no_regen`).
+    """
+    from .design.drive_limits import bandwidth_harmonic  # the cut-off lives with the voltage limit that uses it
+    from .trajectories import spectral_derivatives
+
+    _check(traj, actuator)
+    inductance = as_float("winding_inductance_h", winding_inductance_h)
+    if not inductance >= 0.0 or not np.isfinite(inductance):
+        raise ValueError(f"winding_inductance_h must be a finite non-negative inductance [H], got {winding_inductance_h!r}")
+    if not traj.periodic:
+        raise ValueError("winding_inductance_h needs a periodic trajectory (di/dt is a spectral derivative over one cycle)")
+    current = motor_current_a(traj, actuator, spring, friction=False)
+    di = spectral_derivatives(current, traj.dt_s, bandwidth_harmonic(traj))[1]
+    return inductance * current * di
+
+
+def energy_no_regen(traj: LoadTrajectory, actuator: ActuatorParams, spring,
+                    winding_inductance_h: float | None = None) -> float:
+    r"""Motor energy when the driver cannot return energy to the supply [J].
 
     Parameters
     ----------
@@ -287,18 +328,27 @@ def energy_no_regen(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> f
         Motor and transmission.
     spring : LinearSpring, PiecewiseLinearSpring or float
         The series spring (a number is a linear compliance [rad/(N·m)]).
+    winding_inductance_h : float, optional
+        Winding inductance [H]: the power into it, :math:`L\,i_m\,di_m/dt`
+        (:func:`inductive_power_w`), is added to the integrand. Without it (the default) the
+        winding is a resistance, as in eqs. 5 and 8.
 
     Notes
     -----
-    .. math:: E_{nr} = \\int_{t_0}^{t_f}\\max(i_m v_s, 0)\\,dt \\ge E_m \\text{ (eq. 8)}
+    .. math:: E_{nr} = \int_{t_0}^{t_f}\max(i_m v_s + L\,i_m\,di_m/dt,\; 0)\,dt \ge E_m \text{ (eq. 8)}
 
     with :math:`i_m v_s` the integrand of eq. 8 (Coulomb friction kept): the regenerated
     power is dissipated in the driver (e.g. a braking resistor) instead of recovered.
-    Euler rule over the samples, as eq. 9. Not convex in the compliance (the pointwise
-    maximum of a non-convex integrand); reported, not optimised.
+    With regeneration the inductive term integrates to zero over a cycle, so eq. 8 has none;
+    without it, the energy the inductance returns is lost too. Euler rule over the samples,
+    as eq. 9. Not convex in the compliance (the pointwise maximum of a non-convex integrand);
+    reported, not optimised.
     """
     _check(traj, actuator)
-    return _eq8(electrical_power_w(traj, actuator, spring, friction=True), traj.dt_s, regenerate=False)
+    power = electrical_power_w(traj, actuator, spring, friction=True)
+    if winding_inductance_h is not None:
+        power = power + inductive_power_w(traj, actuator, spring, winding_inductance_h)
+    return _eq8(power, traj.dt_s, regenerate=False)
 
 
 def energy_convex(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> float:

@@ -14,7 +14,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ..energy import _eq8, energy_convex
+from ..energy import _eq8, energy_convex, inductive_power_w
 from ..model import _eq5, _motor_state, _power, elongation_rad
 from ..springs import LinearSpring
 
@@ -67,8 +67,9 @@ class SpringDesign:
     energy_convex_j, energy_exact_j : float
         Eq. 9 and eq. 8 at the optimum, weighted sum over the tasks [J].
     energy_no_regen_j : float
-        Eq. 8 for a driver that cannot regenerate, :math:`\\int\\max(i_m v_s, 0)\\,dt`
-        (:func:`~seadesign.energy.energy_no_regen`), weighted sum over the tasks [J].
+        Eq. 8 for a driver that cannot regenerate, :math:`\\int\\max(i_m v_s + L\\,i_m\\,di_m/dt, 0)\\,dt`
+        (:func:`~seadesign.energy.energy_no_regen`; :math:`L` the winding inductance of a voltage
+        limit with inductance, 0 otherwise), weighted sum over the tasks [J].
     peak_velocity_rad_per_s, rms_velocity_rad_per_s : float
         Motor velocity at the optimum (worst task) [rad/s].
     peak_elongation_rad : float
@@ -145,6 +146,8 @@ class SpringDesign:
     def per_task(self) -> list:
         """Energy, velocity, elongation, torque, voltage and power of each task at the optimum."""
         rows = []
+        # a design limited with the winding inductance loses, without regeneration, what the inductance returns
+        inductance = next((c.inductance_h for c in self._constraint_list if getattr(c, "inductance_h", 0.0)), None)
         for t in self._tasks:
             tr, act = t.trajectory, t.actuator or self._actuator
             v, tau = _motor_state(tr, act, self.spring, True)  # eqs. 7 and 1 once for everything below
@@ -154,7 +157,9 @@ class SpringDesign:
                 "weight": t.weight,
                 "energy_convex_j": energy_convex(tr, act, self.spring),
                 "energy_exact_j": _eq8(power, tr.dt_s),  # energy_exact and energy_no_regen, from the same trace
-                "energy_no_regen_j": _eq8(power, tr.dt_s, regenerate=False),
+                "energy_no_regen_j": _eq8(power if inductance is None else
+                                          power + inductive_power_w(tr, act, self.spring, inductance),
+                                          tr.dt_s, regenerate=False),
                 "peak_velocity_rad_per_s": float(np.max(np.abs(v))),
                 "rms_velocity_rad_per_s": float(np.sqrt(np.mean(v**2))),
                 "peak_elongation_rad": float(np.max(np.abs(elongation_rad(tr, self.spring)))),
@@ -173,7 +178,8 @@ class SpringDesign:
     energy_convex_j = property(lambda self: self._sum("energy_convex_j"), doc="Eq. 9, weighted over tasks [J].")
     energy_exact_j = property(lambda self: self._sum("energy_exact_j"), doc="Eq. 8, weighted over tasks [J].")
     energy_no_regen_j = property(lambda self: self._sum("energy_no_regen_j"),
-                                 doc="Eq. 8 without regeneration, ∫max(i v, 0) dt, weighted over tasks [J].")
+                                 doc="Eq. 8 without regeneration, ∫max(i v + L i di/dt, 0) dt (L of the "
+                                     "voltage limit with inductance, else 0), weighted over tasks [J].")
     peak_velocity_rad_per_s = property(lambda self: self._max("peak_velocity_rad_per_s"), doc="[rad/s], worst task.")
     rms_velocity_rad_per_s = property(lambda self: self._max("rms_velocity_rad_per_s"), doc="[rad/s], worst task.")
     peak_elongation_rad = property(lambda self: self._max("peak_elongation_rad"), doc="[rad], worst task.")
