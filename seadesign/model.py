@@ -401,6 +401,9 @@ def motor_velocity_rad_per_s(traj: LoadTrajectory, actuator: ActuatorParams, spr
 def motor_acceleration_rad_per_s2(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> np.ndarray:
     """Motor acceleration :math:`\\ddot q_m = r(\\ddot q_l - \\ddot\\tau_l\\alpha_s)` [rad/s²].
 
+    For a :class:`~seadesign.springs_continuous.ContinuousSpring` also
+    :math:`-r\\alpha'(\\tau_l)\\dot\\tau_l^2` (its compliance varies continuously with torque).
+
     Parameters
     ----------
     traj : LoadTrajectory
@@ -411,8 +414,21 @@ def motor_acceleration_rad_per_s2(traj: LoadTrajectory, actuator: ActuatorParams
         Series spring, or a linear spring's compliance [rad/(N·m)].
     """
     _check(traj, actuator)
-    return _eq7(traj.acceleration_rad_per_s2, traj.torque_accel_nm_per_s2, compliance_samples(traj, spring),
-                actuator.gear_ratio)
+    return _acceleration(traj, spring, compliance_samples(traj, spring), actuator.gear_ratio)
+
+
+def _acceleration(traj, spring, alpha, r):
+    r"""Eq. 7 differentiated, plus :math:`-r\alpha'(\tau_l)\dot\tau_l^2` for a spring that offers its slope.
+
+    A :class:`~seadesign.springs_continuous.ContinuousSpring` has a finite :math:`\alpha'`
+    (``compliance_slope_at``); the linear and eq. 10's springs do not offer one (their term is zero
+    or impulsive, neglected as in the paper).
+    """
+    ddq = _eq7(traj.acceleration_rad_per_s2, traj.torque_accel_nm_per_s2, alpha, r)
+    slope = getattr(spring, "compliance_slope_at", None)
+    if slope is not None:
+        ddq = ddq + _eq7(0.0, traj.torque_rate_nm_per_s ** 2, slope(traj.torque_nm), r)
+    return ddq
 
 
 def velocity_sign(dq, traj: LoadTrajectory, actuator: ActuatorParams) -> np.ndarray:
@@ -469,7 +485,7 @@ def _motor_state(traj, actuator, spring, friction):
     r = actuator.gear_ratio
     friction = as_bool("friction", friction)
     dq = _eq7(traj.velocity_rad_per_s, traj.torque_rate_nm_per_s, alpha, r)
-    ddq = _eq7(traj.acceleration_rad_per_s2, traj.torque_accel_nm_per_s2, alpha, r)
+    ddq = _acceleration(traj, spring, alpha, r)
     return dq, _eq1(ddq, dq, traj.torque_nm, actuator, standstill_threshold_rad_per_s(traj, actuator), friction, r)
 
 

@@ -362,14 +362,16 @@ def as_spring(spring):
 
     Parameters
     ----------
-    spring : LinearSpring, PiecewiseLinearSpring or float
+    spring : LinearSpring, PiecewiseLinearSpring, ContinuousSpring or float
         The series spring (a number is a linear compliance [rad/(N·m)]).
     """
-    if isinstance(spring, (LinearSpring, PiecewiseLinearSpring)):
+    from .springs_continuous import ContinuousSpring
+
+    if isinstance(spring, (LinearSpring, PiecewiseLinearSpring, ContinuousSpring)):
         return spring
     if isinstance(spring, (int, float, np.floating, np.integer)) and not isinstance(spring, bool):
         return LinearSpring(float(spring))
     raise TypeError(
-        f"spring must be a LinearSpring, a PiecewiseLinearSpring or a compliance in rad/(N·m), "
+        f"spring must be a LinearSpring, a PiecewiseLinearSpring, a ContinuousSpring or a compliance in rad/(N·m), "
         f"got {type(spring).__name__} {spring!r}"
     )
