@@ -4,8 +4,10 @@ Every function here takes real load trajectories (:func:`seadesign.data.gait`)
 and returns tidy :class:`pandas.DataFrame` rows that the chapter prints:
 
 * :func:`design_cell` — for one trajectory and actuator: the unconstrained and
-  the constrained optimum of eq. 9 (or the constraints that make it
-  infeasible, as :class:`~seadesign.design.InfeasibleDesignError` names them),
+  the constrained optimum (of the true model by default — eq. 8 with every limit
+  met with friction kept — or of the paper's stand-in, eq. 9, with ``model="convex"``;
+  or the constraints that make it infeasible, as
+  :class:`~seadesign.design.InfeasibleDesignError` names them),
   the energy per cycle against the rigid actuator, peak motor velocity, torque
   and electrical power, and the winding temperature after an hour of the
   activity (eq. 6, :mod:`seadesign.thermal`);
@@ -39,8 +41,8 @@ from ._atlas_checks import (CONSTRAINT_SHORT, _check_limits, _check_mapping, _ch
                             _task_key, short_conflicts)
 from ._checks import MAX_MAGNITUDE, as_array, as_bounded, as_int, as_nonnegative, as_positive
 from .atlas_studies import MAX_DRAWS, activity_mix, variation_study
-from .design import InfeasibleDesignError, design_spring
-from .energy import approximation_gap, energy_convex
+from .design import FEASIBILITY_RTOL, InfeasibleDesignError, design_spring
+from .energy import approximation_gap, energy_convex, energy_exact
 from .model import motor_current_a
 from .parameters import ActuatorParams, ThermalParams
 from .thermal import ThermalRunawayError, winding_temperature_constant_current
@@ -168,10 +170,26 @@ def hour_temperature_c(traj: LoadTrajectory, actuator: ActuatorParams, spring, t
     return float(res.winding_c[-1])
 
 
-def _design_metrics(traj, actuator, design, thermal, duration_s) -> dict:
+MODELS = ("true", "convex")
+
+
+def _check_model(model) -> str:
+    if model not in MODELS:
+        raise ValueError(f"model must be 'true' (eq. 8, every limit with friction kept) or 'convex' (the paper's "
+                         f"stand-in: eq. 9, limits with friction neglected), got {model!r}")
+    return model
+
+
+def _model_energy(design, model: str) -> float:
+    """The energy the design's model minimises: eq. 8 for the true model, eq. 9 for the stand-in [J]."""
+    return design.energy_exact_j if model == "true" else design.energy_convex_j
+
+
+def _design_metrics(traj, actuator, design, thermal, duration_s, model) -> dict:
     return {
         "compliance_mrad_per_nm": 1e3 * design.spring.compliance_rad_per_nm,
-        "energy_j": design.energy_convex_j,
+        "energy_j": _model_energy(design, model),
+        "energy_convex_j": design.energy_convex_j,
         "energy_exact_j": design.energy_exact_j,
         "peak_velocity_rad_per_s": design.peak_velocity_rad_per_s,
         "peak_torque_nm": design.peak_torque_nm,
@@ -182,8 +200,8 @@ def _design_metrics(traj, actuator, design, thermal, duration_s) -> dict:
 
 
 def design_cell(traj: LoadTrajectory, actuator: ActuatorParams, limits: dict, thermal: ThermalParams,
-                duration_s: float = 3600.0) -> dict:
-    """Unconstrained and constrained linear optimum of eq. 9 for one task, as one table row.
+                duration_s: float = 3600.0, model: str = "true") -> dict:
+    """Unconstrained and constrained linear optimum for one task, as one table row.
 
     Parameters
     ----------
@@ -197,37 +215,48 @@ def design_cell(traj: LoadTrajectory, actuator: ActuatorParams, limits: dict, th
         For the winding temperature after ``duration_s``.
     duration_s : float, default 3600
         Time spent on the activity [s].
+    model : {"true", "convex"}, default "true"
+        ``"true"``: minimise eq. 8 with every limit met with the transmission's Coulomb friction
+        kept (what the user pays and the hardware sees). ``"convex"``: the paper's stand-in,
+        eq. 9 with the limits' friction neglected; its design is then checked with friction kept.
 
     Returns
     -------
     dict
-        ``gear_ratio``; ``unconstrained_mrad_per_nm``, ``unconstrained_j``;
-        ``rigid_j`` (eq. 9 at zero compliance); ``feasible`` and
-        ``conflicts`` (short names, "" when feasible); and for a feasible
-        cell the constrained optimum's ``compliance_mrad_per_nm``,
-        ``energy_j`` (eq. 9), ``energy_exact_j`` (eq. 8), ``saving_pct``
-        (against rigid), ``peak_velocity_rad_per_s``, ``peak_torque_nm``,
-        ``peak_power_w``, ``winding_temperature_c`` and ``active`` constraints
-        (NaN or "" when infeasible).
+        ``gear_ratio``, ``model``; ``unconstrained_mrad_per_nm``, ``unconstrained_j``;
+        ``rigid_j`` (the rigid actuator, zero compliance); ``feasible`` (every limit met with
+        friction kept), ``feasible_stand_in`` (every limit met as the model states it: the same
+        as ``feasible`` for the true model) and ``conflicts`` (short names, "" when feasible: the
+        limits in conflict, or for a stand-in design the limits it breaks with friction kept,
+        prefixed "with friction: "); and for a cell with a design the constrained optimum's
+        ``compliance_mrad_per_nm``, ``energy_j`` (the model's energy: eq. 8 for ``"true"``,
+        eq. 9 for ``"convex"``; ``unconstrained_j`` and ``rigid_j`` are the same energy),
+        ``energy_convex_j`` (eq. 9), ``energy_exact_j`` (eq. 8), ``saving_pct`` (against rigid),
+        ``peak_velocity_rad_per_s``, ``peak_torque_nm``, ``peak_power_w`` (with friction),
+        ``winding_temperature_c`` and ``active`` constraints (NaN or "" when infeasible).
     """
     _check_traj("traj", traj)
     _check_records(actuator, thermal, need_thermal=True)
     _check_limits(limits)
     as_positive("duration_s", duration_s)
-    free = design_spring(traj, actuator)
-    rigid = energy_convex(traj, actuator, 0.0)
-    row = {"gear_ratio": actuator.gear_ratio,
+    model = _check_model(model)
+    free = design_spring(traj, actuator, model=model)
+    rigid = energy_exact(traj, actuator, 0.0) if model == "true" else energy_convex(traj, actuator, 0.0)
+    row = {"gear_ratio": actuator.gear_ratio, "model": model,
            "unconstrained_mrad_per_nm": 1e3 * free.spring.compliance_rad_per_nm,
-           "unconstrained_j": free.energy_convex_j, "rigid_j": rigid}
-    nan = dict.fromkeys(("compliance_mrad_per_nm", "energy_j", "energy_exact_j", "saving_pct", "peak_velocity_rad_per_s",
-                         "peak_torque_nm", "peak_power_w", "winding_temperature_c"), np.nan)
+           "unconstrained_j": _model_energy(free, model), "rigid_j": rigid}
+    nan = dict.fromkeys(("compliance_mrad_per_nm", "energy_j", "energy_convex_j", "energy_exact_j", "saving_pct",
+                         "peak_velocity_rad_per_s", "peak_torque_nm", "peak_power_w", "winding_temperature_c"), np.nan)
     try:
-        d = design_spring(traj, actuator, **limits)
+        d = design_spring(traj, actuator, model=model, **limits)
     except InfeasibleDesignError as exc:
-        row.update(feasible=False, conflicts=short_conflicts(exc.conflicts), **nan, active="")
+        row.update(feasible=False, feasible_stand_in=False, conflicts=short_conflicts(exc.conflicts), **nan, active="")
         return row
-    row.update(feasible=True, conflicts="", **_design_metrics(traj, actuator, d, thermal, duration_s))
-    row["saving_pct"] = _saving_pct(rigid - d.energy_convex_j, rigid)
+    broken = [k for k, (v, b) in d.limits_with_friction.items() if not v <= b * (1 + FEASIBILITY_RTOL)]
+    row.update(feasible=not broken, feasible_stand_in=True,
+               conflicts="with friction: " + short_conflicts(broken) if broken else "",
+               **_design_metrics(traj, actuator, d, thermal, duration_s, model))
+    row["saving_pct"] = _saving_pct(rigid - row["energy_j"], rigid)
     return row
 
 
@@ -238,7 +267,7 @@ def _saving_pct(saving_j: float, reference_j: float) -> float:
     return 100.0 * saving_j / abs(reference_j)
 
 
-def best_gear_ratio(traj, actuator: ActuatorParams, gear_ratios, limits: dict) -> dict:
+def best_gear_ratio(traj, actuator: ActuatorParams, gear_ratios, limits: dict, model: str = "true") -> dict:
     """The gear ratio of a sweep whose constrained optimum uses least energy, and the feasible window.
 
     Parameters
@@ -251,28 +280,37 @@ def best_gear_ratio(traj, actuator: ActuatorParams, gear_ratios, limits: dict) -
         Constraints.
     actuator : ActuatorParams
         Motor and transmission.
+    model : {"true", "convex"}, default "true"
+        As for :func:`design_cell`: the ratio whose eq. 8 optimum with friction-kept limits is
+        least, or (``"convex"``) whose eq. 9 stand-in optimum is least among those that also meet
+        every limit with friction kept.
 
     Returns
     -------
     dict
         ``best_ratio`` (NaN when none is feasible), ``window`` (smallest and
         largest feasible ratio, or None), ``contiguous`` (whether every ratio
-        between them is feasible) and the ``sweep`` DataFrame.
+        between them is feasible) and the ``sweep`` DataFrame
+        (:func:`seadesign.tasks.gear_ratio_sweep`; a ratio counts as feasible when it meets every
+        limit with friction kept, column ``feasible_with_friction``).
     """
     _check_limits(limits)
+    model = _check_model(model)
     gear_ratios = as_array("gear_ratios", gear_ratios, max_abs=MAX_MAGNITUDE)
-    sweep = _tasks.gear_ratio_sweep(traj, actuator, gear_ratios, **limits)
-    ok = sweep[sweep.feasible]
+    sweep = _tasks.gear_ratio_sweep(traj, actuator, gear_ratios, model=model, **limits)
+    ok = sweep[sweep.feasible_with_friction]
     if ok.empty:
         return {"best_ratio": math.nan, "window": None, "contiguous": False, "sweep": sweep}
-    best = float(ok.loc[ok.energy_convex_j.idxmin(), "gear_ratio"])
+    energy = ok.energy_exact_j if model == "true" else ok.energy_convex_j
+    best = float(ok.loc[energy.idxmin(), "gear_ratio"])
     lo, hi = float(ok.gear_ratio.min()), float(ok.gear_ratio.max())
     inside = sweep[(sweep.gear_ratio >= lo) & (sweep.gear_ratio <= hi)]
-    return {"best_ratio": best, "window": (lo, hi), "contiguous": bool(inside.feasible.all()), "sweep": sweep}
+    return {"best_ratio": best, "window": (lo, hi), "contiguous": bool(inside.feasible_with_friction.all()),
+            "sweep": sweep}
 
 
 def design_atlas(loads: dict, actuator: ActuatorParams, limits: dict, thermal: ThermalParams, gear_ratios,
-                 duration_s: float = 3600.0) -> pd.DataFrame:
+                 duration_s: float = 3600.0, model: str = "true") -> pd.DataFrame:
     """:func:`design_cell` for every task, at the actuator's gear ratio and at each task's best ratio.
 
     Parameters
@@ -289,6 +327,8 @@ def design_atlas(loads: dict, actuator: ActuatorParams, limits: dict, thermal: T
         Ratios of the sweep [-].
     duration_s : float, default 3600
         Time spent on each activity for the thermal check [s].
+    model : {"true", "convex"}, default "true"
+        As for :func:`design_cell`.
 
     Returns
     -------
@@ -300,19 +340,20 @@ def design_atlas(loads: dict, actuator: ActuatorParams, limits: dict, thermal: T
     """
     _check_mapping("loads", loads, _task_key)
     _check_records(actuator, thermal, need_thermal=True)
+    model = _check_model(model)
     rows = []
     for (name, joint), tr in loads.items():
         base = {"name": name, "joint": joint, "activity": activity_label(name)}
-        b = best_gear_ratio(tr, actuator, gear_ratios, limits)
+        b = best_gear_ratio(tr, actuator, gear_ratios, limits, model=model)
         win = b["window"] or (math.nan, math.nan)
         base.update(window_min=win[0], window_max=win[1])
-        rows.append({**base, "ratio": "paper", **design_cell(tr, actuator, limits, thermal, duration_s)})
+        rows.append({**base, "ratio": "paper", **design_cell(tr, actuator, limits, thermal, duration_s, model)})
         if math.isnan(b["best_ratio"]):
-            rows.append({**base, "ratio": "best", "gear_ratio": math.nan, "feasible": False,
-                         "conflicts": "no feasible ratio in the sweep"})
+            rows.append({**base, "ratio": "best", "gear_ratio": math.nan, "model": model, "feasible": False,
+                         "feasible_stand_in": False, "conflicts": "no feasible ratio in the sweep"})
         else:
             act = actuator.replace(gear_ratio=b["best_ratio"])
-            rows.append({**base, "ratio": "best", **design_cell(tr, act, limits, thermal, duration_s)})
+            rows.append({**base, "ratio": "best", **design_cell(tr, act, limits, thermal, duration_s, model)})
     return pd.DataFrame(rows)
 
 
@@ -324,9 +365,11 @@ def atlas_table(atlas: pd.DataFrame) -> pd.DataFrame:
     """The atlas as rounded text columns with units, for printing (NaN → "").
 
     Columns: joint, activity, r, unconstrained α* and E, constrained α* (or
-    "infeasible: <binding constraints>"), E, rigid E, saving, peak motor
-    velocity, torque, power, winding temperature after the hour, active
-    constraints, feasible window of the sweep.
+    "infeasible: <binding constraints>", or for a stand-in design that breaks a limit with
+    friction kept, its compliance and "breaks with friction: <limits>"), its energy by eq. 8 and
+    by eq. 9, rigid E, saving, peak motor velocity, torque, power, winding temperature after the
+    hour, active constraints, feasible window of the sweep. The free, rigid and saving columns
+    use the model's own energy (eq. 8 for the true model, eq. 9 for the stand-in).
 
     Parameters
     ----------
@@ -347,8 +390,11 @@ def atlas_table(atlas: pd.DataFrame) -> pd.DataFrame:
             "joint": r.joint, "activity": r.activity, "r": _fmt(r.gear_ratio, 1),
             "free α [mrad/Nm]": _fmt(r.get("unconstrained_mrad_per_nm"), 2),
             "free E [J]": _fmt(r.get("unconstrained_j"), 1),
-            "α* [mrad/Nm]": _fmt(r.compliance_mrad_per_nm, 2) if r.feasible else f"infeasible: {r.conflicts}",
-            "E* [J]": _fmt(r.energy_j, 1), "rigid E [J]": _fmt(r.get("rigid_j"), 1),
+            "α* [mrad/Nm]": (_fmt(r.compliance_mrad_per_nm, 2) if r.feasible else
+                             f"{_fmt(r.compliance_mrad_per_nm, 2)}, breaks {r.conflicts}" if r.get("feasible_stand_in")
+                             else f"infeasible: {r.conflicts}"),
+            "E* eq. 8 [J]": _fmt(r.get("energy_exact_j"), 1), "E* eq. 9 [J]": _fmt(r.get("energy_convex_j"), 1),
+            "rigid E [J]": _fmt(r.get("rigid_j"), 1),
             "saving [%]": _fmt(r.saving_pct, 0), "peak q̇m [rad/s]": _fmt(r.peak_velocity_rad_per_s, 0),
             "peak τm [Nm]": _fmt(r.peak_torque_nm, 2), "peak P [W]": _fmt(r.peak_power_w, 0),
             "Tw 1 h [°C]": _fmt(r.winding_temperature_c, 1), "active": r.active if isinstance(r.active, str) else "",

@@ -308,13 +308,17 @@ def gear_ratio_sweep(traj, actuator: ActuatorParams, gear_ratios, motors: dict |
     motors : dict, optional
         ``{name: ActuatorParams}``; the gear ratio of each is replaced. Default: ``{"actuator": actuator}``.
     **design_kw
-        Constraints and objective for :func:`~seadesign.design.design_spring`.
+        Constraints and objective for :func:`~seadesign.design.design_spring`, and its ``model``
+        (``"convex"``, the paper's stand-in, by default here; ``"true"``: eq. 8 with every limit
+        with friction kept).
 
     Returns
     -------
     DataFrame
-        motor, gear_ratio, feasible, compliance, energy (eq. 9 and eq. 8),
-        peak velocity, peak power, the infeasibility reason.
+        motor, gear_ratio, feasible (every limit as the model states it), feasible_with_friction
+        (every limit met with friction kept: what the hardware sees; equal to feasible for
+        ``model="true"``), compliance, energy (eq. 9 and eq. 8), peak velocity, peak power, the
+        infeasibility reason.
 
     Notes
     -----
@@ -327,17 +331,19 @@ def gear_ratio_sweep(traj, actuator: ActuatorParams, gear_ratios, motors: dict |
         raise ValueError(f"gear_ratios must be positive, got {gear_ratios!r}")
     motors = motors or {"actuator": actuator}
     batch_kw = {"max_velocity_rad_per_s", "max_elongation_rad", "max_torque_nm", "max_voltage_v", "max_current_a",
-                "min_compliance_rad_per_nm", "max_compliance_rad_per_nm", "weights", "segments", "breakpoints_nm"}
+                "min_compliance_rad_per_nm", "max_compliance_rad_per_nm", "weights", "segments", "breakpoints_nm",
+                "model"}
     vectorised = (set(design_kw) <= batch_kw and design_kw.get("velocity_norm", "peak") == "peak")
+    true_model = design_kw.get("model", "convex") == "true"
     rows = []
     for name, act in motors.items():
         if not isinstance(act, ActuatorParams):
             raise TypeError(f"motors[{name!r}] must be an ActuatorParams, got {type(act).__name__}")
-        if vectorised and not act.gear_load_coulomb_fraction:  # one vectorised solve over every ratio
+        if vectorised and (true_model or not act.gear_load_coulomb_fraction):  # one call over every ratio
             b = design_gear_ratios(traj, act, ratios, **design_kw)
             for k, g in enumerate(ratios):
                 row = {"motor": name, "gear_ratio": float(g), "feasible": bool(b.feasible[k]),
-                       "reason": ", ".join(b.conflicts[k])}
+                       "reason": ", ".join(b.conflicts[k]), "feasible_with_friction": bool(b.feasible_with_friction[k])}
                 if b.feasible[k]:  # a nonlinear spring has no single compliance (NaN, as in the loop below)
                     row.update(compliance_mrad_per_nm=1e3 * b.compliance_rad_per_nm[k] if b.compliances_rad_per_nm is None
                                else np.nan,
@@ -351,9 +357,10 @@ def gear_ratio_sweep(traj, actuator: ActuatorParams, gear_ratios, motors: dict |
             try:
                 d = design_spring(traj, a, **design_kw)
             except InfeasibleDesignError as exc:
-                row.update(feasible=False, reason=", ".join(exc.conflicts))
+                row.update(feasible=False, reason=", ".join(exc.conflicts), feasible_with_friction=False)
             else:
-                row.update(feasible=True, reason="", compliance_mrad_per_nm=1e3 * d.spring.compliance_rad_per_nm
+                row.update(feasible=True, reason="", feasible_with_friction=d.feasible_with_friction,
+                           compliance_mrad_per_nm=1e3 * d.spring.compliance_rad_per_nm
                            if isinstance(d.spring, LinearSpring) else np.nan,
                            energy_convex_j=d.energy_convex_j, energy_exact_j=d.energy_exact_j,
                            peak_velocity_rad_per_s=d.peak_velocity_rad_per_s, peak_power_w=d.peak_power_w)

@@ -51,15 +51,63 @@ def brute(g, r, alphas=GRID):
     return e, {"velocity": vel <= VMAX, "elongation": elong <= ELONG, "voltage": volt <= VS}, vel
 
 
+def brute_true(g, r, alphas=GRID):
+    """Eq. 8 with eq. 1's Coulomb sign kept, and the three limits with friction kept, on a grid."""
+    a = alphas[None, :]
+    km2 = KT**2 / RM
+    x = g["dq"][:, None] - g["dtau"][:, None] * a  # q̇m / r
+    tau_m = IM * r * (g["ddq"][:, None] - g["ddtau"][:, None] * a) + BM * r * x + MU * np.sign(x) - g["tau"][:, None] / r
+    e = g["dt"] * np.sum(tau_m**2 / km2 + tau_m * r * x, axis=0)
+    vel = np.max(np.abs(r * x), axis=0)
+    elong = np.max(np.abs(g["tau"][:, None] * a), axis=0)
+    volt = np.max(np.abs(RM * tau_m / KT + KT * r * x), axis=0)
+    tol = 1 + 1e-9  # a limit met with equality at the optimum, to round-off
+    return e, {"velocity": vel <= VMAX * tol, "elongation": elong <= ELONG * tol, "voltage": volt <= VS * tol}, vel
+
+
 @pytest.fixture(scope="module")
 def the_atlas():
+    """The atlas on the paper's stand-in (eq. 9, limits with friction neglected)."""
+    loads = atlas.load_tasks(body_mass_kg=70.0)
+    return atlas.design_atlas(loads, sd.ActuatorParams.table_i(), atlas.paper_limits(), sd.ThermalParams.table_i(),
+                              RATIOS, model="convex")
+
+
+@pytest.fixture(scope="module")
+def true_atlas():
+    """The atlas on the true model (the default)."""
     loads = atlas.load_tasks(body_mass_kg=70.0)
     return atlas.design_atlas(loads, sd.ActuatorParams.table_i(), atlas.paper_limits(), sd.ThermalParams.table_i(),
                               RATIOS)
 
 
+def test_true_atlas_matches_brute_force_eq8_with_friction_kept_limits(true_atlas):
+    assert len(true_atlas) == 20 and set(true_atlas.model) == {"true"}
+    designs = 0
+    for _, row in true_atlas.iterrows():
+        if not np.isfinite(row.gear_ratio):
+            continue
+        g = read(row["name"], row.joint)
+        e, ok, vel = brute_true(g, row.gear_ratio)
+        assert row.unconstrained_j <= e.min() + 1e-9 * abs(e.min())  # exact: never above the grid's best
+        assert row.rigid_j == pytest.approx(e[0], rel=1e-9)
+        feasible = ok["velocity"] & ok["elongation"] & ok["voltage"]
+        assert bool(row.feasible) == bool(feasible.any()), (row["name"], row.joint, row.gear_ratio)
+        if row.feasible:
+            designs += 1
+            a = 1e-3 * row.compliance_mrad_per_nm
+            e_at, ok_at, v = brute_true(g, row.gear_ratio, np.array([a]))
+            assert row.energy_j == pytest.approx(e_at[0], rel=1e-7) and row.energy_j == row.energy_exact_j
+            assert all(o[0] for o in ok_at.values()), (row["name"], row.joint)  # meets every limit with friction
+            assert row.energy_j <= e[feasible].min() + 1e-9 * abs(e[feasible].min())  # at least the grid's best
+            assert row.feasible_stand_in
+    assert designs >= 8  # the comparison ran on designs, not only on refusals
+
+
 def test_atlas_matches_brute_force_at_every_cell(the_atlas):
     assert len(the_atlas) == 20
+    finite = the_atlas[np.isfinite(the_atlas.gear_ratio)]
+    assert finite.feasible.any() and not finite.feasible.all()  # both branches below run
     for _, row in the_atlas.iterrows():
         if not np.isfinite(row.gear_ratio):
             continue
@@ -70,8 +118,11 @@ def test_atlas_matches_brute_force_at_every_cell(the_atlas):
         assert row.unconstrained_j == pytest.approx(e.min(), rel=1e-6, abs=1e-6)
         assert row.rigid_j == pytest.approx(e[0], rel=1e-9)
         feasible = ok["velocity"] & ok["elongation"] & ok["voltage"]
-        assert bool(row.feasible) == bool(feasible.any()), (row["name"], row.joint, row.gear_ratio)
-        if row.feasible:
+        assert bool(row.feasible_stand_in) == bool(feasible.any()), (row["name"], row.joint, row.gear_ratio)
+        if row.feasible_stand_in:
+            # and the stand-in's design is called feasible only if it meets every limit with friction kept
+            _, ok_f, _ = brute_true(g, row.gear_ratio, np.array([1e-3 * row.compliance_mrad_per_nm]))
+            assert bool(row.feasible) == all(o[0] for o in ok_f.values()), (row["name"], row.joint)
             k = np.flatnonzero(feasible)[np.argmin(e[feasible])]
             assert 1e-3 * row.compliance_mrad_per_nm == pytest.approx(GRID[k], abs=STEP)
             e_at, ok_at, v = brute(g, row.gear_ratio, np.array([1e-3 * row.compliance_mrad_per_nm * (1 - 1e-9)]))
@@ -90,19 +141,21 @@ def test_atlas_matches_brute_force_at_every_cell(the_atlas):
 
 
 @pytest.mark.slow
-def test_best_gear_ratio_matches_brute_force(the_atlas):
+def test_best_gear_ratio_matches_brute_force(true_atlas):
     coarse = np.linspace(0.0, 0.02, 2001)
-    for _, row in the_atlas[the_atlas.ratio == "best"].iterrows():
+    for _, row in true_atlas[true_atlas.ratio == "best"].iterrows():
+        if not np.isfinite(row.gear_ratio):
+            continue
         g = read(row["name"], row.joint)
         best = math.inf
-        for r in RATIOS:
-            e, ok, _ = brute(g, r, coarse)
+        for r in RATIOS:  # eq. 8 and the limits with friction kept, over the (r, α) grid
+            e, ok, _ = brute_true(g, r, coarse)
             f = ok["velocity"] & ok["elongation"] & ok["voltage"]
             if f.any():
                 best = min(best, e[f].min())
         # the grid's best (r, α) pair is no better than the atlas's, and the atlas's pair is feasible
         assert row.energy_j <= best + 1e-6 * abs(best) + 1e-9
-        e, ok, _ = brute(g, row.gear_ratio, np.array([1e-3 * row.compliance_mrad_per_nm * (1 - 1e-9)]))
+        e, ok, _ = brute_true(g, row.gear_ratio, np.array([1e-3 * row.compliance_mrad_per_nm]))
         assert ok["velocity"][0] and ok["elongation"][0] and ok["voltage"][0]
         assert row.window_min <= row.gear_ratio <= row.window_max
 

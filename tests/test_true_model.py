@@ -364,3 +364,36 @@ def test_nonlinear_design_reports_its_limits_with_friction():
     assert got["max_torque_nm"][0] == pytest.approx(np.abs(tau).max(), rel=1e-12)
     assert got["max_voltage_v"][0] == pytest.approx(np.abs(volt).max(), rel=1e-12)
     assert d.feasible_with_friction == all(v <= b * (1 + FEASIBILITY_RTOL) for v, b in got.values())
+
+
+def test_stand_in_gear_sweep_says_which_designs_break_with_friction():
+    """The stand-in's sweep: ``feasible_with_friction`` per ratio, held to the independent friction-kept reference."""
+    from seadesign.design.batch import design_gear_ratios
+    from seadesign.tasks import gear_ratio_sweep
+
+    rng = np.random.default_rng(21)
+    traj = spring_like(rng, n=200)
+    act = sd.ActuatorParams.table_i().replace(coulomb_nm=0.08)  # a large Coulomb level: it decides some ratios
+    ratios = np.linspace(8.0, 150.0, 40)
+    free = design_gear_ratios(traj, act, ratios)
+    peak_u = []
+    for k, g in enumerate(ratios):  # the friction-kept voltage of the unconstrained stand-in, independently
+        peak_u.append(float(reference(traj, act.replace(gear_ratio=float(g)),
+                                      np.array([free.compliance_rad_per_nm[k]]))["max_voltage_v"][0]))
+    bound = float(np.median(peak_u))  # some stand-in designs meet it only with friction neglected
+    limits = dict(max_voltage_v=bound)
+    sweep = design_gear_ratios(traj, act, ratios, **limits)
+    table = gear_ratio_sweep(traj, act, ratios, **limits)
+    seen_break = False
+    for k, g in enumerate(ratios):
+        if not sweep.feasible[k]:
+            assert not sweep.feasible_with_friction[k] and not table.feasible_with_friction[k]
+            continue
+        a = act.replace(gear_ratio=float(g))
+        ref = reference(traj, a, np.array([sweep.compliance_rad_per_nm[k]]))
+        ok = bool(ref["max_voltage_v"][0] <= bound * (1 + FEASIBILITY_RTOL))
+        assert bool(sweep.feasible_with_friction[k]) == ok == bool(table.feasible_with_friction[k]), g
+        seen_break |= not ok
+    assert seen_break  # the inputs do produce a stand-in design that breaks its supply with friction kept
+    true = gear_ratio_sweep(traj, act, ratios, model="true", **limits)
+    assert (true.feasible == true.feasible_with_friction).all()

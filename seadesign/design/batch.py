@@ -68,6 +68,10 @@ class BatchDesigns:
         is then their largest).
     breakpoints_nm : ndarray, optional
         Its torque breakpoints [N·m].
+    feasible_with_friction : ndarray of bool
+        Whether the design meets every limit with the transmission's Coulomb friction kept (eq. 1's
+        sign): what the hardware sees. For ``model="true"`` the same as ``feasible``; for the
+        paper's stand-in a design can meet its limits with friction neglected and break them here.
     """
 
     gear_ratio: np.ndarray
@@ -83,6 +87,7 @@ class BatchDesigns:
     active: list
     compliances_rad_per_nm: np.ndarray | None = None
     breakpoints_nm: np.ndarray | None = None
+    feasible_with_friction: np.ndarray | None = None
 
 
 def _interval_columns(slope, offset, bound):
@@ -275,7 +280,7 @@ def _true_model(tasks, actuator, r, limits, lower, upper) -> BatchDesigns:
         for key in "vtup":
             out[key][k] = peaks[key]
     return BatchDesigns(r, feasible, conflicts, out["x"], out["e9"], out["e8"], out["v"], out["t"], out["u"], out["p"],
-                        active)
+                        active, feasible_with_friction=feasible.copy())
 
 
 def _column_dot(u, v):
@@ -317,6 +322,7 @@ def _checked(states, cons, actuator, r, feasible, conflicts, compliance, e9, out
     e8 = np.zeros(K)
     peaks = {k: np.zeros(K) for k in ("v", "t", "u", "p")}
     viol = feasible & outside
+    broken = np.zeros(K, dtype=bool)  # a limit broken with friction kept (the stand-in's limits neglect it)
     act_flags = {c.name: np.zeros(K, dtype=bool) for c in cons}
     for tr, wt, parts, a_s, elongation in states:
         # eqs. 7, 1 and 5 at each column's optimum from the affine parts; then the Coulomb term of eq. 1 (with
@@ -336,14 +342,17 @@ def _checked(states, cons, actuator, r, feasible, conflicts, compliance, e9, out
         peaks["p"] = np.maximum(peaks["p"], power.max(axis=0))
         peak_tau0 = np.abs(tau0).max(axis=0)
         peak_of = {"velocity": peak_dq, "torque": peak_tau0, "voltage": np.abs(volt0).max(axis=0)}
+        with_friction = {"velocity": peak_dq, "torque": np.abs(tau_f).max(axis=0),
+                         "voltage": np.abs(volt0 + rk * friction).max(axis=0)}
         for con in cons:  # the feasibility check every design passes (friction neglected, as the constraints are)
             if isinstance(con, ElongationLimit):
-                val = elongation
+                val = val_f = elongation
             elif con.part is None:  # the peak current: the friction-free torque over k_t
-                val = peak_tau0 / kt
+                val, val_f = peak_tau0 / kt, with_friction["torque"] / kt
             else:
-                val = peak_of[con.part]
+                val, val_f = peak_of[con.part], with_friction[con.part]
             viol |= feasible & (val > con.bound * (1 + FEASIBILITY_RTOL))
+            broken |= val_f > con.bound * (1 + FEASIBILITY_RTOL)
             act_flags[con.name] |= val >= con.bound * (1 - 1e-6)
     if viol.any():  # never return a design that breaks a limit it was given
         k = int(np.argmax(viol))
@@ -353,7 +362,7 @@ def _checked(states, cons, actuator, r, feasible, conflicts, compliance, e9, out
     nan = lambda a: np.where(feasible, a, np.nan)  # noqa: E731
     active = [tuple(n for n, f in act_flags.items() if f[k]) if feasible[k] else () for k in range(K)]
     return BatchDesigns(r, feasible, conflicts, compliance, nan(e9), nan(e8), nan(peaks["v"]), nan(peaks["t"]),
-                        nan(peaks["u"]), nan(peaks["p"]), active, **extra)
+                        nan(peaks["u"]), nan(peaks["p"]), active, **extra, feasible_with_friction=feasible & ~broken)
 
 
 def _one_coupling(a2, a1, z, cum, kstart, cnt, r, lo, hi, g, e):
