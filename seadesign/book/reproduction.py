@@ -8,6 +8,11 @@ paper's value. No value of the paper is typed here: they are all in
 
 from __future__ import annotations
 
+import hashlib
+import json
+import os
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 from scipy.optimize import brentq
@@ -30,6 +35,7 @@ __all__ = [
     "figure7_curves",
     "bench_compliance_sweep",
     "virtual_sweep",
+    "sweep_cache_dir",
     "sweep_summary",
     "predicted_rms_current",
     "most_motion_stack",
@@ -430,11 +436,66 @@ def bench_compliance_sweep(config, actuator: ActuatorParams, frequency_hz: float
     return pd.DataFrame(rows)
 
 
+def sweep_cache_dir() -> Path | None:
+    """Folder where :func:`virtual_sweep` keeps its results between notebooks, or None (no file cache).
+
+    Chapter 5, the scorecard and the landing page show the same sweep, each in its own
+    kernel; the first computes it, the others read it. The folder is
+    ``$SEADESIGN_CACHE_DIR`` when that variable is set (an empty value turns the cache
+    off), else ``_build/.cache`` of the source checkout the package runs from (``make
+    clean`` empties it), else None (an installed package: every call simulates).
+    """
+    env = os.environ.get("SEADESIGN_CACHE_DIR")
+    if env is not None:
+        return Path(env) if env else None
+    root = Path(__file__).resolve().parents[2]
+    if (root / "_config.yml").is_file() and (root / "seadesign" / "testbed.py").is_file():
+        return root / "_build" / ".cache"
+    return None
+
+
+def _code_digest(pkg: Path | None = None) -> str:
+    """SHA-256 of every source file of the package ``pkg`` (any change to the code invalidates the cache)."""
+    h = hashlib.sha256(np.__version__.encode())
+    pkg = Path(__file__).resolve().parents[1] if pkg is None else Path(pkg)
+    for f in sorted(pkg.rglob("*.py")):
+        h.update(str(f.relative_to(pkg)).encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()
+
+
+def _cached_sweep(key: dict, compute) -> pd.DataFrame:
+    """``compute()``, or its result stored under ``key`` by an earlier call with the same inputs and code."""
+    folder = sweep_cache_dir()
+    if folder is None:
+        return compute()
+    text = json.dumps(key, sort_keys=True)
+    path = folder / f"virtual_sweep-{hashlib.sha256(text.encode()).hexdigest()[:24]}.json"
+    try:
+        stored = json.loads(path.read_text())
+        if stored["key"] == text:
+            return pd.DataFrame(stored["columns"], columns=stored["order"])
+    except (OSError, ValueError, KeyError, TypeError):
+        pass  # no file yet, or one this code cannot read: simulate
+    out = compute()
+    folder.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(f".{os.getpid()}.tmp")
+    # json writes a float as its repr, which reads back bit for bit
+    tmp.write_text(json.dumps({"key": text, "order": list(out.columns),
+                               "columns": {c: [float(v) for v in out[c]] for c in out.columns}}))
+    os.replace(tmp, path)  # atomic: a notebook running at the same time reads the old file or the new one
+    return out
+
+
 def virtual_sweep(setup, actuator: ActuatorParams, frequency_hz: float, min_mrad_per_nm: float,
                   max_mrad_per_nm: float, points: int):
     """Chapter 5's virtual-spring sweep on the simulated bench (None for a data set that was not simulated).
 
-    The scorecard calls this too, with Chapter 5's parameters, so both show the same sweep.
+    The scorecard and the landing page call this too, with Chapter 5's parameters, so all
+    three show the same sweep. It is simulated once: the result is kept in
+    :func:`sweep_cache_dir` under its inputs (the simulator's configuration, the actuator,
+    the frequency, the compliances) and a digest of the package's code, so a rerun with
+    other parameters, or changed code, simulates again.
 
     Parameters
     ----------
@@ -453,9 +514,15 @@ def virtual_sweep(setup, actuator: ActuatorParams, frequency_hz: float, min_mrad
     if config is None:
         return None
     grid = 1e-3 * np.linspace(min_mrad_per_nm, max_mrad_per_nm, int(points))
-    out = bench_compliance_sweep(config, actuator, frequency_hz, grid)
-    out.insert(0, "frequency_hz", float(frequency_hz))
-    return out
+
+    def compute():
+        out = bench_compliance_sweep(config, actuator, frequency_hz, grid)
+        out.insert(0, "frequency_hz", float(frequency_hz))
+        return out
+
+    key = {"config": config.to_dict(), "actuator": actuator.to_dict(), "frequency_hz": float(frequency_hz),
+           "compliances_rad_per_nm": [float(a) for a in grid], "code": _code_digest()}
+    return _cached_sweep(key, compute)
 
 
 def sweep_summary(sweep: pd.DataFrame) -> dict:
