@@ -58,9 +58,11 @@ sphinx:
     html_context:
       default_mode: light
     nitpick_ignore_regex:
-      - ["py:class", ".*"]
-      # references in the package's docstrings to objects outside the documented API
-      - ["py:mod", "pint|seadesign"]
-      - ["py:func", "(pandas|numpy)\\..*|paper_limits|pair_arrays|normalised|seadesign\\.motors\\.model_resistance_ohm"]
-      - ["py:attr", "Catalogue\\.rejected|SpringDesign\\.energy_exact_j|ImportedGait\\.(spread|cycles)|Motor\\.model_resistance_ohm"]
-      - ["py:data", "PAIR_LIMITS"]
+      # napoleon turns every word of a numpydoc type ("array_like, optional", "default True",
+      # "shape (n,)", "DataFrame") into a class reference: words that are no class, and classes of
+      # other packages (the book builds offline, without intersphinx), cannot resolve. A class of
+      # this package named in full (seadesign.…) must resolve.
+      - ["py:class", "(?!seadesign\\.).*"]
+      # modules and functions of other packages named in docstrings (no intersphinx offline)
+      - ["py:mod", "pint"]
+      - ["py:func", "(pandas|numpy)\\..*"]

@@ -131,7 +131,7 @@ def variation_study(traj_per_kg: LoadTrajectory, actuator: ActuatorParams, limit
     actuator : ActuatorParams
         At the gear ratio of the design.
     limits : dict
-        Constraints (:func:`paper_limits`).
+        Constraints (:func:`~seadesign.atlas.paper_limits`).
     body_mass_kg : float, default 70
         Nominal body mass [kg].
     body_mass_range_kg : (float, float), default (50, 110)

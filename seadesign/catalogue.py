@@ -9,7 +9,7 @@ comes from (:data:`FILE_CONVENTIONS`, or a user's ``conventions``), and the load
 ``resistance_convention``
     ``"phase_to_phase"`` (maxon, Faulhaber, Allied Motion: the terminal resistance with a
     DC-equivalent torque constant, :math:`k_t k_v\approx 1`; used as is, as
-    :func:`seadesign.motors.model_resistance_ohm` explains) or ``"per_phase_q_axis"`` (the
+    :func:`seadesign.motor_records.model_resistance_ohm` explains) or ``"per_phase_q_axis"`` (the
     U8 record of Lee, Pan and Rouse: 0.186 Ω per phase with the q-axis :math:`k_t` = 0.14 N·m/A;
     with the amplitude-invariant q-axis current the copper loss is :math:`\tfrac32 i_q^2 R_{ph}`,
     so the model resistance is :math:`1.5 R_{ph}` = 0.279 Ω, the paper's Table I value).
@@ -29,8 +29,8 @@ no gearbox, an unknown convention; and the consistency of each record with its c
 no-load speed against :math:`(V - R I_{nl})/k_t` (within :data:`NO_LOAD_TOLERANCE`; a
 q-axis torque constant or a speed limit stored as no-load speed fails it), a gearbox whose
 intermittent torque is below its continuous torque, an efficiency outside (0, 1].
-An inconsistent record is refused (``on_inconsistent="raise"``) or set aside with its reason in
-:attr:`Catalogue.rejected` (``"exclude"``, the default for the shipped data, so the counts say
+An inconsistent record is refused (``on_inconsistent="raise"``) or set aside with its reason in the
+``rejected`` list of the :class:`Catalogue` (``"exclude"``, the default for the shipped data, so the counts say
 what was left out).
 """
 
@@ -521,7 +521,7 @@ def load_catalogue(manufacturers=("Maxon", "Faulhaber"), *, folder=None, user_fo
         A user's own ``*_motors.csv`` / ``*_gearboxes.csv`` / ``*_compatibility.csv`` files (MGDB
         layout plus the columns ``resistance_convention``, ``inertia_convention``, ``record_level``).
     on_inconsistent : {"exclude", "raise"}, default "exclude"
-        Inconsistent records are set aside in :attr:`Catalogue.rejected`, or refused.
+        Inconsistent records are set aside in the catalogue's ``rejected`` list, or refused.
     verify : bool, default True
         Check the shipped files against ``manifest.json`` first.
 

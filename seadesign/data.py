@@ -1,4 +1,4 @@
-"""Reading bench logs and gait trajectories into tidy pandas frames and :class:`LoadTrajectory`.
+"""Reading bench logs and gait trajectories into tidy pandas frames and :class:`~seadesign.trajectories.LoadTrajectory`.
 
 Bench logs follow one schema (``data/README.md``); :func:`load_bench` reads
 every log of a folder, checks it against the schema, and adds the computed
@@ -396,7 +396,7 @@ def trial_trajectory(log: pd.DataFrame, max_harmonic_per_cycle: int = 10, label:
 
 
 def cycle_trajectories(log: pd.DataFrame, max_harmonic: int = 10) -> list[LoadTrajectory]:
-    """One measured :class:`LoadTrajectory` per whole load cycle of a trial.
+    """One measured :class:`~seadesign.trajectories.LoadTrajectory` per whole load cycle of a trial.
 
     Parameters
     ----------
@@ -500,7 +500,7 @@ def gait(name: str, joint: str = "knee", body_mass_kg: float = 70.0, derivatives
 def gait_trajectory(path, joint: str = "knee", body_mass_kg: float = 70.0, derivatives: str = "published",
                     allow_open: bool = True, label: str | None = None,
                     max_harmonic: int | None = None) -> LoadTrajectory:
-    """Read a gait-trajectory CSV (the public data set's layout, or a user's own) into a :class:`LoadTrajectory`.
+    """Read a gait-trajectory CSV (the public data set's layout, or a user's own) into a :class:`~seadesign.trajectories.LoadTrajectory`.
 
     Parameters
     ----------

@@ -15,7 +15,7 @@ strides in seconds — into a :class:`~seadesign.trajectories.LoadTrajectory`:
 * several cycles detected (time that restarts, a percent column over 200 %, or a signal that
   repeats itself) and either refused with their count (the default) or averaged
   (``cycles="average"``: the mean cycle is the trajectory, the spread is kept in
-  :attr:`ImportedGait.spread` and every cycle in :attr:`ImportedGait.cycles`, usable as separate
+  the ``spread`` of the :class:`ImportedGait` and every cycle in its ``cycles``, usable as separate
   tasks with :meth:`ImportedGait.tasks`);
 * a sign-convention check against the joint's known pattern (knee flexion positive, the knee's
   load torque mostly positive, the ankle's mostly negative: the packaged data's conventions);

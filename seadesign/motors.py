@@ -3,15 +3,13 @@
 Each YAML file holds one motor. Every value carries the number as the source prints it
 (``published``, with its unit), its SI value (``value``), and the key of its source;
 the loader checks that the two agree, so a unit slip is caught where it was typed.
-Every field of :class:`Motor` that a record does not give must be listed under
-``not_published`` with the reason, so a missing value is always stated, never silent.
+Every field of a record (:class:`~seadesign.motor_records.Motor`) that it does not give must be
+listed under ``not_published`` with the reason, so a missing value is always stated, never silent.
 
-Resistance convention
----------------------
-The package's model (Sec. II-A.1) is a DC-equivalent motor: :math:`\\tau_m = k_t i_m`,
-:math:`v = R_m i_m + k_t \\dot q_m`, heat :math:`i_m^2 R_m`. Its torque constant and
+**Resistance convention.** The package's model (Sec. II-A.1) is a DC-equivalent motor:
+:math:`\\tau_m = k_t i_m`, :math:`v = R_m i_m + k_t \\dot q_m`, heat :math:`i_m^2 R_m`. Its torque constant and
 resistance must form a *power-consistent* pair. The conversion is done once, in
-:func:`model_resistance_ohm`:
+:func:`~seadesign.motor_records.model_resistance_ohm`:
 
 * ``phase_to_phase`` (maxon and most catalogues): :math:`R_m = R_{pp}`. Catalogue torque
   constants are DC-equivalent (:math:`k_t k_n \\approx 1` in SI), and with them the
@@ -362,7 +360,7 @@ def actuator_from_motor(m: Motor, gear_ratio: float, *, coulomb_friction_nm: flo
     Returns
     -------
     ActuatorParams
-        With :math:`k_t`, :math:`R_m` = :attr:`Motor.model_resistance_ohm`, :math:`I_m` = rotor +
+        With :math:`k_t`, :math:`R_m` = :attr:`~seadesign.motor_records.Motor.model_resistance_ohm`, :math:`I_m` = rotor +
         transmission, :math:`b_m` = the motor's (given, or :math:`k_t i_{nl}/\\dot q_{nl}`) +
         transmission's, and the motor's continuous torque.
 

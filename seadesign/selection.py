@@ -21,6 +21,7 @@ Limits (each from the records; friction neglected in them, as :func:`~seadesign.
     * ``gearbox``: RMS load torque ≤ the gearbox's continuous output torque and peak load torque
       ≤ its intermittent output torque (no spring changes them: a pruning filter);
     * ``elongation``: :math:`|\alpha\tau_l| \le` ``max_elongation_rad``.
+
     Every limit holds on every activity.
 
 How all pairs are solved at once
@@ -41,8 +42,8 @@ Checks
     Every feasible optimum is re-evaluated (peaks at the compliance found) and refused beyond
     ``FEASIBILITY_RTOL``; the top candidates are designed again one by one with
     :func:`~seadesign.design.design_spring` and the same limits (the compliances must agree), and
-    their eq. 8 energy with friction (:attr:`SpringDesign.energy_exact_j`) and the limits with
-    Coulomb friction kept (:func:`seadesign.model.motor_torque_nm`, ``motor_velocity``, voltage)
+    their eq. 8 energy with friction (``energy_exact_j`` of :class:`~seadesign.design.SpringDesign`)
+    and the limits with Coulomb friction kept (:func:`seadesign.model.motor_torque_nm`, ``motor_velocity``, voltage)
     are reported beside eq. 9.
 """
 
@@ -115,7 +116,7 @@ def drive_actuator(catalogue, motor_key: str, gearbox_key: str, *, coulomb_frict
     coulomb_friction_nm : float, default 0
         Added to the motor's published Coulomb friction [N·m].
     output_ratio, output_efficiency : float, default 1
-        As :func:`pair_arrays`.
+        As :func:`~seadesign.pairs.pair_arrays`.
     direction_dependent : bool, default False
         The gearbox efficiency as :meth:`~seadesign.parameters.ActuatorParams.with_gear_efficiency`
         ``(eta, direction_dependent=True)`` (η driving, 1/η back-driven) instead of a constant.
@@ -236,8 +237,8 @@ def select_drives(tasks, catalogue=None, *, weights=None, manufacturers=None, vo
     coulomb_friction_nm : float, default 0
         Transmission Coulomb friction added to each motor's published one, motor side [N·m].
     output_ratio, output_efficiency : float, default 1
-        A fixed stage between gearbox and joint (:func:`pair_arrays`), e.g. a belt.
-    limits : sequence of str, default :data:`PAIR_LIMITS`
+        A fixed stage between gearbox and joint (:func:`~seadesign.pairs.pair_arrays`), e.g. a belt.
+    limits : sequence of str, default :data:`~seadesign.pairs.PAIR_LIMITS`
         Which limits apply (see the module docstring).
     max_elongation_rad : float, optional
         Series spring elongation limit [rad].
