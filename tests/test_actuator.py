@@ -174,16 +174,29 @@ def test_inductive_voltage_limit(act):
                                                                       bandwidth_harmonic(WALK))
     vals = constraint_values(alpha, WALK, act, max_voltage_v=100.0, winding_inductance_h=L)
     assert vals["max_voltage_v (with L di/dt)"][0] == pytest.approx(float(np.max(np.abs(v))), rel=1e-9)
-    bound = 0.9 * vals["max_voltage_v (with L di/dt)"][0]
+    # a bound that binds: between the lowest voltage any compliance reaches and the voltage at the unbounded
+    # optimum, so the feasible compliances exist (asserted) and exclude the unbounded optimum (asserted)
     grid = np.linspace(0, 0.02, 4001)
-    ok = np.array([constraint_values(g, WALK, act, max_voltage_v=bound, winding_inductance_h=L)
-                   ["max_voltage_v (with L di/dt)"][2] for g in grid])
-    if ok.any():
-        d = design_spring(WALK, act, max_voltage_v=bound, winding_inductance_h=L)
-        e = energy_convex_curve(WALK, act, grid)
-        assert d.objective_value <= e[ok].min() + 1e-9 * abs(e[ok].min())
-        cv = design_spring(WALK, act, max_voltage_v=bound, winding_inductance_h=L, method="cvxpy")
-        assert cv.objective_value == pytest.approx(d.objective_value, rel=1e-5)
+    key = "max_voltage_v (with L di/dt)"
+    volts = np.array([constraint_values(g, WALK, act, max_voltage_v=100.0, winding_inductance_h=L)[key][0]
+                      for g in grid])
+    free = design_spring(WALK, act)
+    v_free = constraint_values(free.compliance_rad_per_nm, WALK, act, max_voltage_v=100.0,
+                               winding_inductance_h=L)[key][0]
+    assert volts.min() < v_free
+    bound = 0.5 * (volts.min() + v_free)
+    ok = volts <= bound
+    assert ok.any() and not ok.all()
+    d = design_spring(WALK, act, max_voltage_v=bound, winding_inductance_h=L)
+    assert d.compliance_rad_per_nm != pytest.approx(free.compliance_rad_per_nm, rel=1e-3)  # the bound binds
+    assert d.constraints[key][0] <= bound * (1 + 1e-9)
+    e = energy_convex_curve(WALK, act, grid)
+    assert d.objective_value <= e[ok].min() + 1e-9 * abs(e[ok].min())
+    # and it lies among the feasible grid points (to one grid step)
+    step = grid[1] - grid[0]
+    assert grid[ok].min() - step <= d.compliance_rad_per_nm <= grid[ok].max() + step
+    cv = design_spring(WALK, act, max_voltage_v=bound, winding_inductance_h=L, method="cvxpy")
+    assert cv.objective_value == pytest.approx(d.objective_value, rel=1e-5)
     # a nonlinear spring goes through the dense derivative matrix
     nl = design_spring(WALK, act, segments=3, max_voltage_v=60.0, winding_inductance_h=L, method="cvxpy")
     assert nl.constraints["max_voltage_v (with L di/dt)"][0] <= 60.0 * (1 + 1e-9)

@@ -54,14 +54,19 @@ def test_every_value_has_a_source_and_every_absence_a_reason(catalogue):
 
 
 def test_consistency_of_shipped_records(catalogue):
+    checked = {"k_v": 0, "tau_m": 0, "stall": 0}
     for name, m in catalogue.items():
         if m.speed_constant_rad_per_s_per_v is not None:
             assert abs(m.torque_constant_nm_per_a * m.speed_constant_rad_per_s_per_v - 1) <= KT_KV_TOLERANCE, name
+            checked["k_v"] += 1
         if m.mechanical_time_constant_s is not None:
             tau = m.rotor_inertia_kg_m2 * m.model_resistance_ohm / m.torque_constant_nm_per_a**2
             assert tau == pytest.approx(m.mechanical_time_constant_s, rel=0.05), name
+            checked["tau_m"] += 1
         if m.stall_current_a is not None:  # V / R_pp, a further check of the decoded columns
             assert m.nominal_voltage_v / m.model_resistance_ohm == pytest.approx(m.stall_current_a, rel=0.03), name
+            checked["stall"] += 1
+    assert all(checked.values()), checked  # every check above ran on at least one shipped record
 
 
 def test_motor_lookup():

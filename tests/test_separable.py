@@ -16,7 +16,7 @@ import warnings
 import cvxpy as cp
 import numpy as np
 import pytest
-from hypothesis import example, HealthCheck, given, settings, strategies as st
+from hypothesis import assume, example, HealthCheck, given, settings, strategies as st
 
 import seadesign as sd
 from seadesign.design import InfeasibleDesignError, constraint_values, design_spring, separable
@@ -329,10 +329,12 @@ def test_both_elongation_sides_active(seed, m, e_frac, zero, lower):
     free = design_spring(trajs, ACT, segments=m, breakpoints_nm=b, min_compliance_rad_per_nm=lower)
     el = free.spring.elongation_rad(np.array([trajs[0].torque_nm.min(), trajs[0].torque_nm.max()]))
     e = max(e_frac * float(np.min(np.abs(el))), 2 * lower * float(np.ptp(b)), 1e-5)  # below both sides' free value
+    # only draws where the bound cuts into the free optimum test what the name says (the floors above can lift
+    # e over a side's free value when the lower compliance bound is set): the others are discarded, not passed
+    assume(e < float(np.min(np.abs(el))))
     ex = _check(trajs, [1.0], b, e_max=e, lower=lower)
-    if e < float(np.min(np.abs(el))):  # the bound cuts into the free optimum: it is tight
-        both = ex.spring.elongation_rad(np.array([trajs[0].torque_nm.min(), trajs[0].torque_nm.max()]))
-        assert np.max(np.abs(both)) == pytest.approx(e, rel=1e-9)
+    both = ex.spring.elongation_rad(np.array([trajs[0].torque_nm.min(), trajs[0].torque_nm.max()]))
+    assert np.max(np.abs(both)) == pytest.approx(e, rel=1e-9)  # the bound is tight
 
 
 @settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -403,7 +405,7 @@ def test_all_constraints_inactive_is_the_unconstrained_optimum():
 
 
 def test_infeasible_pairs_are_named():
-    rng = np.random.default_rng(8)
+    rng = np.random.default_rng(11)  # a draw where a spring lowers both the peak and the RMS velocity (asserted)
     (tr,) = _tasks(rng, 1, 150)
     b = _breakpoints(rng, [tr.torque_nm], 4, False)
 
@@ -424,15 +426,15 @@ def test_infeasible_pairs_are_named():
     # a peak velocity bound that needs compliance, against an upper compliance bound that forbids it
     free = design_spring(tr, ACT, segments=4, breakpoints_nm=b)
     need = 0.5 * (free.peak_velocity_rad_per_s + v)
-    if free.peak_velocity_rad_per_s < 0.95 * v:
-        assert conflicts(max_velocity_rad_per_s=need, max_compliance_rad_per_nm=1e-6) == {
-            PEAK, "max_compliance_rad_per_nm"}
+    assert free.peak_velocity_rad_per_s < 0.95 * v  # so a bound between them needs compliance
+    assert conflicts(max_velocity_rad_per_s=need, max_compliance_rad_per_nm=1e-6) == {
+        PEAK, "max_compliance_rad_per_nm"}
     assert "max_velocity_rad_per_s (rms)" in conflicts(max_velocity_rad_per_s=1e-3, velocity_norm="rms")
     lowest_rms = design_spring(tr, ACT, segments=4, breakpoints_nm=b, objective="rms_velocity").objective_value
     rigid_rms = math.sqrt(np.mean(motor_affine(tr, ACT).velocity.offset ** 2))
-    if lowest_rms < 0.9 * rigid_rms:  # an RMS bound that needs compliance, elongation that forbids it
-        assert {"max_velocity_rad_per_s (rms)", "max_elongation_rad"} <= conflicts(
-            max_velocity_rad_per_s=0.5 * (lowest_rms + rigid_rms), velocity_norm="rms", max_elongation_rad=1e-7)
+    assert lowest_rms < 0.9 * rigid_rms  # an RMS bound that needs compliance, elongation that forbids it
+    assert {"max_velocity_rad_per_s (rms)", "max_elongation_rad"} <= conflicts(
+        max_velocity_rad_per_s=0.5 * (lowest_rms + rigid_rms), velocity_norm="rms", max_elongation_rad=1e-7)
 
 
 def test_jump_of_the_coupling_is_filled_exactly():

@@ -69,10 +69,15 @@ def _solve_once(problem, objective, constraints, lower, upper, solver):
         raise SolverError(f"CVXPY solver {solver!r} failed: {exc}", "solver_error") from None
     elapsed = time.perf_counter() - t0
     if prob.status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
+        from .separable import limit_values
+
         conflicts = _conflicts(named, solver)
+        shown = limit_values(constraints, lower, upper)  # each conflicting limit with its value
+        shown["compliance bounds"] = (f"compliance bounds [{float(lower):g}, "
+                                      f"{'inf' if upper is None else format(float(upper), 'g')}] rad/(N·m)")
         raise InfeasibleDesignError(
-            f"no spring satisfies the constraints; in conflict: {', '.join(conflicts)} (solver status {prob.status})",
-            conflicts)
+            f"no spring satisfies the constraints; in conflict: {', '.join(shown.get(c, c) for c in conflicts)} "
+            f"(solver status {prob.status})", conflicts)
     if prob.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or alpha.value is None:
         raise SolverError(f"CVXPY returned status {prob.status!r}", prob.status)
     used = prob.solver_stats.solver_name if prob.solver_stats is not None else str(solver)

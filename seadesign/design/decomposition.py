@@ -298,7 +298,7 @@ def _elongation_solve(K, A2, A1, lo, hi, el, lo_names):
         return alpha
     for g, at_lo in zip(el.rows, el.rows @ lo):
         if at_lo > e * (1 + _TIGHT):
-            raise InfeasibleDesignError(f"{el.name}={e:g} cannot be met even at the smallest compliances",
+            raise InfeasibleDesignError(f"{el.name} cannot be met even at the smallest compliances the others allow",
                                         _conflicts(el.name, lo_names, (g > 0) & (lo > 0)))
     shared = el.shared
     if shared.size > 1:
@@ -365,7 +365,7 @@ def _shared_compliance(K, A2, A1, lo, hi, s0, gp0, gm0, sides, el, lo_names):
     lo0 = lo[s0]
     xmax = min(hi[s0], (bp - cp.Cmin) / gp0, (bm - cm.Cmin) / gm0)
     if xmax < lo0 * (1 - _TIGHT):
-        raise InfeasibleDesignError(f"{el.name}={el.bound:g} cannot be met even at the smallest compliances",
+        raise InfeasibleDesignError(f"{el.name} cannot be met even at the smallest compliances the others allow",
                                     _conflicts(el.name, lo_names, ((el.g_plus > 0) | (el.g_minus > 0)) & (lo > 0)))
     xmax = max(xmax, lo0)
     if xmax <= lo0:
@@ -446,7 +446,7 @@ def _rms_search(solve_mu, rms, k, mu, scale):
         xb *= 4.0
         fb, pb = phi(xb)
     else:
-        raise InfeasibleDesignError(f"{q.name}: the RMS velocity bound cannot be met with the other constraints",
+        raise InfeasibleDesignError(f"{q.name} cannot be met with the other constraints",
                                     [q.name])
     wa, wb = fa, fb  # Illinois weights
     side = stall = 0
@@ -469,8 +469,18 @@ def _rms_search(solve_mu, rms, k, mu, scale):
     return pb
 
 
+def _with_values(exc, limits):
+    """The error again, its message opening with every conflicting limit and its value."""
+    shown = [limits.get(c, c) for c in exc.conflicts]
+    if len(shown) > 1:
+        head = f"no spring meets {', '.join(shown[:-1])} and {shown[-1]} together"
+    else:
+        head = f"{shown[0]} cannot be met" if shown else "no spring meets the limits"
+    return InfeasibleDesignError(f"{head}: {exc}", exc.conflicts)
+
+
 def solve_arrays(a2, a1, z, w, seg, lo, hi, elongation=None, rms=(), *, lo_names=None,
-                 hi_names=None, z_sorted: bool = False, kinks=None) -> np.ndarray:
+                 hi_names=None, z_sorted: bool = False, kinks=None, limits=None) -> np.ndarray:
     r"""Exact smallest minimiser of :math:`\sum_s f_s(\alpha_s)` on a box with elongation and RMS couplings.
 
     :math:`f_s(\alpha) = a_{2s}\alpha^2 + a_{1s}\alpha + \sum_{k: seg_k = s} w_k|\alpha - z_k|`.
@@ -494,6 +504,9 @@ def solve_arrays(a2, a1, z, w, seg, lo, hi, elongation=None, rms=(), *, lo_names
     kinks : _Kinks, optional
         ``z, w, seg`` already grouped in (segment, z) order, with their sums (the private ``_Kinks``
         of :func:`~seadesign.design.separable.segment_energy`); then they are not sorted again.
+    limits : dict, optional
+        ``name -> "name=value"`` (:func:`~seadesign.design.separable.limit_values`): an infeasible problem's message then names
+        every conflicting limit with its value.
 
     Returns
     -------
@@ -503,10 +516,18 @@ def solve_arrays(a2, a1, z, w, seg, lo, hi, elongation=None, rms=(), *, lo_names
     Raises
     ------
     InfeasibleDesignError
-        The box is empty or a coupling cannot be met; ``conflicts`` names the constraints.
+        The box is empty or a coupling cannot be met; ``conflicts`` names the constraints, and the
+        message opens with each of them and its value.
     ValueError
         The objective is unbounded below on the box.
     """
+    try:
+        return _solve_arrays(a2, a1, z, w, seg, lo, hi, elongation, rms, lo_names, hi_names, z_sorted, kinks)
+    except InfeasibleDesignError as exc:
+        raise _with_values(exc, limits or {}) from None
+
+
+def _solve_arrays(a2, a1, z, w, seg, lo, hi, elongation, rms, lo_names, hi_names, z_sorted, kinks):
     a2, a1 = np.asarray(a2, dtype=float), np.asarray(a1, dtype=float)
     m = a2.size
     lo = np.asarray(lo, dtype=float)
@@ -517,7 +538,8 @@ def solve_arrays(a2, a1, z, w, seg, lo, hi, elongation=None, rms=(), *, lo_names
     if bad.any():
         s = int(np.flatnonzero(bad)[0])
         pair = list(dict.fromkeys([str(lo_names[s]), str(hi_names[s])]))
-        raise InfeasibleDesignError(f"segment {s} has no feasible compliance: in conflict: {', '.join(pair)}", pair)
+        raise InfeasibleDesignError(f"segment {s} has no feasible compliance: {lo_names[s]} needs at least "
+                                    f"{lo[s]:.6g} rad/(N·m) there, {hi_names[s]} allows at most {hi[s]:.6g}", pair)
     hi = np.maximum(hi, lo)
     K = kinks if kinks is not None else _Kinks(np.asarray(z, dtype=float), np.asarray(w, dtype=float),
                                                np.asarray(seg, dtype=np.intp), m, z_sorted)
@@ -533,7 +555,7 @@ def solve_arrays(a2, a1, z, w, seg, lo, hi, elongation=None, rms=(), *, lo_names
         x = np.where((q.p2 == 0) & (q.p1 == 0), lo, np.clip(x, lo, hi))
         if q.value(x) > q.c * (1 + _TIGHT):
             clip_lo, clip_hi = (x == lo) & (q.p1 > 0), (x == hi) & (q.p1 < 0)
-            raise InfeasibleDesignError(f"{q.name}: cannot be met within the compliance bounds",
+            raise InfeasibleDesignError(f"{q.name} is above its bound at every compliance the box allows",
                                         [q.name] + sorted({str(n) for n in np.concatenate(
                                             [lo_names[clip_lo], hi_names[clip_hi]])}))
 

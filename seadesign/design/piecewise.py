@@ -33,8 +33,8 @@ import numpy as np
 from .constraints import sample_intervals
 from .linear import _actuator_terms, is_flat, peak_kinds, trajectory_sums
 from .segmentation import segmentation
-from .separable import (_LOWER, _UPPER, _check_reachable, _tighten, elongation_couplings, segment_energy,
-                        solve_arrays)
+from .separable import (_LOWER, _UPPER, _check_reachable, _tighten, elongation_couplings, limit_values,
+                        segment_energy, solve_arrays)
 
 __all__ = ["solve"]
 
@@ -101,12 +101,14 @@ def solve(traj, actuator, objective, constraints, lower, upper, breakpoints):
             _tighten(lo, hi, lo_by, hi_by, seg_lo[j], seg_hi[j], j + 2)
     names = np.array(names, dtype=object)
     el = None if elongation is None else elongation_couplings(G, elongation)
+    shown = limit_values(constraints, lower, upper)  # an infeasible design's message gives each limit's value
     if K is None:
-        alpha = solve_arrays(a2, a1, (), (), (), lo, hi, el, lo_names=names[lo_by], hi_names=names[hi_by])
+        alpha = solve_arrays(a2, a1, (), (), (), lo, hi, el, lo_names=names[lo_by], hi_names=names[hi_by],
+                             limits=shown)
         value = float(a2 @ (alpha * alpha) + a1 @ alpha) + a0
     else:
         alpha = solve_arrays(a2, a1, K.z, K.w, K.seg, lo, hi, el, lo_names=names[lo_by], hi_names=names[hi_by],
-                             kinks=K)
+                             kinks=K, limits=shown)
         value = float(a2 @ (alpha * alpha) + a1 @ alpha) + a0 + float(K.w @ np.abs(alpha[K.seg] - K.z))
     peaks = iter(np.abs(O + P * np.repeat(alpha, G.count)).max(axis=1).tolist() if k else ())
     table = {}

@@ -117,7 +117,7 @@ from .drive_limits import CurrentLimit, RmsCurrentLimit, current_parts
 from .decomposition import _ARRIVE, _EPS, _LOWER, _TIGHT, _UPPER, _Curve, _Kinks, solve_arrays  # noqa: F401
 from .errors import InfeasibleDesignError
 
-__all__ = ["applies", "solve", "segment_energy", "elongation_couplings", "Elongation", "RmsBound"]
+__all__ = ["applies", "solve", "segment_energy", "elongation_couplings", "Elongation", "RmsBound", "limit_values"]
 
 
 
@@ -347,8 +347,8 @@ def _box(problem, cons, lower, upper):
 def _check_reachable(con, lo_i):
     """A sample whose value does not depend on the compliance and exceeds the bound (interval ``[inf, -inf]``)."""
     if (lo_i == math.inf).any():
-        raise InfeasibleDesignError(f"{con.name}={con.bound:g} cannot be met by any compliance (a sample whose "
-                                    "value does not depend on the compliance exceeds it)", [con.name])
+        raise InfeasibleDesignError(f"{limit_values([con], 0.0, None)[con.name]} cannot be met by any compliance "
+                                    "(a sample whose value does not depend on the compliance exceeds it)", [con.name])
 
 
 def _tighten(lo, hi, lo_by, hi_by, seg_lo, seg_hi, k):
@@ -397,6 +397,26 @@ def _rms_bounds(problem, con):
     return out
 
 
+def limit_values(constraints, lower, upper) -> dict:
+    """``name -> "name=value"`` of every limit and compliance bound, for the message of an infeasible design.
+
+    Parameters
+    ----------
+    constraints : list of Constraint
+        The limits (each shown with the bound it reports, in the unit its name carries).
+    lower, upper : float or None
+        The compliance bounds [rad/(N·m)].
+    """
+    out = {_LOWER: f"{_LOWER}={float(lower):g}"}
+    if upper is not None:
+        out[_UPPER] = f"{_UPPER}={float(upper):g}"
+    for con in constraints:
+        bound = float(getattr(con, "reported_bound", con.bound))
+        base, paren, rest = con.name.partition(" (")
+        out[con.name] = f"{base}={bound:g}{paren}{rest}"  # "max_velocity_rad_per_s=3.2 (peak)"
+    return out
+
+
 def solve(problem, obj, cons, lower, upper):
     """Exact optimal compliances of a nonlinear spring (the problem must satisfy :func:`applies`).
 
@@ -431,7 +451,7 @@ def solve(problem, obj, cons, lower, upper):
     elong = next((_elongation(problem, c) for c in cons if isinstance(c, ElongationLimit)), None)
     rms = [q for c in cons if _rms(c) for q in _rms_bounds(problem, c)]
     alpha = solve_arrays(a2, a1, z, w, seg, lo, hi, elong, rms, lo_names=lo_names, hi_names=hi_names,
-                         z_sorted=_kinks_sorted(problem), kinks=K)
+                         z_sorted=_kinks_sorted(problem), kinks=K, limits=limit_values(cons, lower, upper))
     # the objective at the optimum from the same sums (eq. 9 = Σ_s f_s(α_s) + the constant)
     problem.objective_at_optimum = (float(a2 @ (alpha * alpha) + a1 @ alpha) + a0
                                     + float(w @ np.abs(alpha[seg] - z)))
