@@ -397,3 +397,67 @@ def test_stand_in_gear_sweep_says_which_designs_break_with_friction():
     assert seen_break  # the inputs do produce a stand-in design that breaks its supply with friction kept
     true = gear_ratio_sweep(traj, act, ratios, model="true", **limits)
     assert (true.feasible == true.feasible_with_friction).all()
+
+
+def _fft_derivative(x, dt, k_max):
+    """Periodic derivative by numpy's FFT, harmonics 0..k_max (independent of seadesign's)."""
+    n = x.size
+    c = np.fft.rfft(x)
+    k = np.arange(c.size)
+    c = np.where(k <= k_max, c, 0.0) * (2j * np.pi * k / (n * dt))
+    if n % 2 == 0:
+        c[-1] = 0.0  # the Nyquist term has no derivative
+    return np.fft.irfft(c, n)
+
+
+@pytest.mark.parametrize("seed", [3, 11, 17])
+def test_true_model_voltage_with_inductance_against_brute_force(seed):
+    """|R i + L di/dt + k_t q̇m| <= V with the Coulomb step in R i (di/dt of the friction-free current), on a grid."""
+    from seadesign.design.drive_limits import bandwidth_harmonic
+
+    rng = np.random.default_rng(seed)
+    traj = spring_like(rng, n=160)
+    act = sd.ActuatorParams.table_i().replace(gear_ratio=float(rng.uniform(30, 90)))
+    k_max = bandwidth_harmonic(traj)
+    L = 0.0  # set below so that L di/dt moves the voltage by a third of its size
+    td = traj.torque_rate_nm_per_s
+    hi = 2.0 * float(np.percentile(np.abs(traj.velocity_rad_per_s[td != 0] / td[td != 0]), 90)) + 1e-6
+    grid = np.linspace(0.0, hi, 6001)
+
+    def volt_l(alphas, L):
+        out = []
+        for a in alphas:
+            ref = reference(traj, act, np.array([a]))
+            r = act.gear_ratio
+            dq = r * (traj.velocity_rad_per_s - traj.torque_rate_nm_per_s * a)
+            ddq = r * (traj.acceleration_rad_per_s2 - traj.torque_accel_nm_per_s2 * a)
+            tau0 = act.inertia_kg_m2 * ddq + act.viscous_nm_s_per_rad * dq - traj.torque_nm / r  # no friction
+            i0 = tau0 / act.torque_constant_nm_per_a
+            mu_sign = np.where(np.abs(dq) <= 1e-9 * r * np.max(np.abs(traj.velocity_rad_per_s)), 0.0, np.sign(dq))
+            tau = tau0 + act.coulomb_nm * mu_sign
+            v = act.resistance_ohm * tau / act.torque_constant_nm_per_a + act.torque_constant_nm_per_a * dq
+            out.append((float(np.max(np.abs(v + L * _fft_derivative(i0, traj.dt_s, k_max)))), float(ref["energy"][0])))
+        return np.array(out)
+
+    mid = np.array([0.5 * hi])
+    r = act.gear_ratio
+    i0 = (act.inertia_kg_m2 * r * (traj.acceleration_rad_per_s2 - traj.torque_accel_nm_per_s2 * mid[0])
+          + act.viscous_nm_s_per_rad * r * (traj.velocity_rad_per_s - traj.torque_rate_nm_per_s * mid[0])
+          - traj.torque_nm / r) / act.torque_constant_nm_per_a
+    L = float(rng.uniform(0.3, 0.6)) * volt_l(mid, 0.0)[0, 0] / float(np.max(np.abs(_fft_derivative(i0, traj.dt_s,
+                                                                                                       k_max))))
+    vals = volt_l(grid, L)
+    free = design_spring(traj, act, model="true", max_compliance_rad_per_nm=hi).compliance_rad_per_nm
+    bound = 0.95 * volt_l([free], L)[0, 0]  # the unconstrained optimum is refused: the limit binds
+    ok = vals[:, 0] <= bound
+    assert ok.any() and not ok.all()
+    plain = volt_l(grid, 0.0)[:, 0] <= bound
+    assert (plain != ok).sum() > 0.01 * grid.size  # the inductance changes which compliances are allowed
+    d = design_spring(traj, act, model="true", max_voltage_v=bound, winding_inductance_h=L,
+                      max_compliance_rad_per_nm=hi)
+    x = d.compliance_rad_per_nm
+    v_x, e_x = volt_l([x], L)[0]
+    assert v_x <= bound * (1 + FEASIBILITY_RTOL) + 1e-12  # the independent voltage meets the limit
+    assert d.objective_value == pytest.approx(e_x, rel=1e-9)
+    assert d.objective_value <= float(np.min(vals[ok, 1])) + 1e-9 * abs(float(np.min(vals[ok, 1])))
+    assert d.feasible_with_friction

@@ -32,8 +32,13 @@ So, with those :math:`2n` ends sorted,
 O(n log n). Nothing is approximated: the returned design is checked against every limit by
 the model's own kernels (:func:`limits_with_friction`) before it is returned.
 
-The inductive voltage :math:`L\,di/dt` is not covered: with the Coulomb step kept the current
-jumps at every kink, so its derivative is impulsive (see :mod:`~seadesign.design.drive_limits`).
+The supply voltage with the winding inductance, :math:`|R_m i_m + L\,di_m/dt + k_t\dot q_m| \le V`,
+is covered with :math:`di_m/dt` taken of the friction-free current (cut at the trajectory's
+bandwidth, as :class:`~seadesign.design.drive_limits.InductiveVoltageLimit` states it): with the
+Coulomb step kept the current jumps at every kink, so its own derivative would be impulsive.
+The term is affine in :math:`\alpha` (a linear filter of an affine current), so the voltage
+keeps the form above with :math:`V_0, V_1` shifted by :math:`L` times the derivative's parts,
+and the Coulomb step stays in :math:`R_m i_m`.
 """
 
 from __future__ import annotations
@@ -44,10 +49,11 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from ..model import coulomb_level_nm, elongation_rad, standstill_threshold_rad_per_s
+from ..model import coulomb_level_nm, elongation_rad, motor_current_a, standstill_threshold_rad_per_s
 from .._cache import cached_on
 from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLimit
-from .drive_limits import CurrentLimit, RmsCurrentLimit, WindingTemperatureLimit
+from .drive_limits import (CurrentLimit, InductiveVoltageLimit, RmsCurrentLimit, WindingTemperatureLimit,
+                           bandwidth_harmonic, spectral_derivative)
 from .errors import InfeasibleDesignError
 from .intervals import abs_affine_interval, feasible_set, minimize_pieces
 
@@ -56,7 +62,7 @@ __all__ = ["COVERS", "covers", "is_quadratic_limit", "solve", "solve_checked", "
 
 #: The constraint types this solver covers (a peak velocity norm, or the RMS of velocity).
 COVERS = (VelocityLimit, TorqueLimit, VoltageLimit, ElongationLimit, CurrentLimit, RmsCurrentLimit,
-          WindingTemperatureLimit)
+          WindingTemperatureLimit, InductiveVoltageLimit)
 
 
 def covers(objective, constraints) -> str | None:
@@ -211,6 +217,9 @@ class _Block:
             return self.T0 / self.kt, self.T1 / self.kt, self.mu / self.kt
         if isinstance(con, VoltageLimit):
             return self.V0, self.V1, self.mu * (self.rm / self.kt)
+        if isinstance(con, InductiveVoltageLimit):  # V0, V1 shifted by L times the friction-free di/dt's parts
+            part = con.sample_bounds(self.sc)
+            return part.offset, part.slope, self.mu * (self.rm / self.kt)
         raise TypeError(type(con).__name__)
 
 
@@ -460,6 +469,13 @@ def evaluate_with_friction(tasks, actuator, constraints, spring, scales=(1.0,), 
                     val = float(np.max(np.abs(elongation_rad(tr, sp))))
                 elif isinstance(con, VoltageLimit):
                     val = float(np.max(np.abs(_eq5(tau, dq, kt, act.resistance_ohm))))
+                elif isinstance(con, InductiveVoltageLimit):  # L di/dt of the friction-free current (module doc)
+                    if not tr.periodic:
+                        raise ValueError("winding_inductance_h needs a periodic trajectory (di/dt is a spectral "
+                                         "derivative)")
+                    di = spectral_derivative(motor_current_a(tr, act, sp, friction=False), tr.dt_s,
+                                             bandwidth_harmonic(tr))
+                    val = float(np.max(np.abs(_eq5(tau, dq, kt, act.resistance_ohm) + con.inductance_h * di)))
                 elif isinstance(con, TorqueLimit):
                     val = float(np.max(np.abs(tau)))
                 elif isinstance(con, RmsCurrentLimit):
