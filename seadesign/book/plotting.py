@@ -8,8 +8,8 @@ import pandas as pd
 from ..energy import energy_convex_curve, energy_exact_curve
 from ..friction import motor_side_torque_nm, spring_side_torque_nm
 
-__all__ = ["use_style", "plot_energy_curves", "plot_thermal", "plot_torque_model", "plot_figure7", "plot_spring_curves",
-           "SYNTHETIC_NOTE"]
+__all__ = ["use_style", "plot_energy_curves", "plot_thermal", "plot_torque_model", "plot_figure7", "figure7_axes",
+           "plot_spring_curves", "SYNTHETIC_NOTE"]
 
 #: Appended to every title of a figure drawn from the simulated bench.
 SYNTHETIC_NOTE = "synthetic data (simulated bench)"
@@ -131,15 +131,45 @@ def plot_torque_model(ax, log: pd.DataFrame, fit, actuator, motor_viscous_nm_s_p
     return ax
 
 
-def plot_figure7(axes, table: pd.DataFrame, curves: dict | None = None, optima: dict | None = None):
-    """Fig. 7: per-cycle electrical energy of every stack as a violin at its true compliance (numeric axis),
-    the eq. 9 curve of the measured trajectories through them, and the eq. 9 optimum.
+def figure7_axes(n_panels: int, width_in: float = 7.5, panel_in: float = 2.1, spread_in: float = 1.15):
+    """A figure for :func:`plot_figure7`: per frequency an energy panel over a spread panel, all sharing x.
+
+    Parameters
+    ----------
+    n_panels : int
+        Number of load frequencies.
+    width_in, panel_in, spread_in : float
+        Figure width, height of each energy panel and of each spread panel [in].
+
+    Returns
+    -------
+    fig, axes, spread_axes
+        The figure (constrained layout), the energy axes and the spread axes (one per frequency each).
+    """
+    import matplotlib.pyplot as plt
+
+    fig, grid = plt.subplots(2 * n_panels, 1, figsize=(width_in, n_panels * (panel_in + spread_in) + 1.0),
+                             sharex=True, layout="constrained",
+                             gridspec_kw={"height_ratios": [panel_in, spread_in] * n_panels})
+    grid = np.atleast_1d(grid)
+    return fig, grid[0::2], grid[1::2]
+
+
+def plot_figure7(axes, table: pd.DataFrame, curves: dict | None = None, optima: dict | None = None,
+                 spread_axes=None):
+    """Fig. 7: per-cycle electrical energy of every stack at its true compliance (numeric axis), the eq. 9
+    curve of the measured trajectories through them, the eq. 9 optimum, and each stack's violin.
+
+    The cycle-to-cycle spread of a stack (a few mJ) is small against the differences between stacks
+    (tens of mJ and more), so on the energy axis a violin is a flat tick. With ``spread_axes`` the
+    energy panel shows each stack's mean and range, and the violins are drawn in the spread panel
+    below it, at the same compliances, as per-cycle energy minus the stack's mean [mJ].
 
     Parameters
     ----------
     axes : array of matplotlib.axes.Axes
         One axes per frequency, in increasing frequency (returned). Their figure gets one legend above
-        the axes (create it with ``layout="constrained"``).
+        the axes (create it with ``layout="constrained"``, e.g. by :func:`figure7_axes`).
     table : DataFrame
         Per-cycle energies from :func:`~seadesign.book.reproduction.figure7_table` [J].
     curves : dict, optional
@@ -147,17 +177,20 @@ def plot_figure7(axes, table: pd.DataFrame, curves: dict | None = None, optima: 
         (:func:`~seadesign.book.reproduction.figure7_curves`).
     optima : dict, optional
         ``{frequency_hz: optimal compliance [mrad/(N·m)]}``, marked on the curve.
+    spread_axes : array of matplotlib.axes.Axes, optional
+        One axes per frequency for the violins of the per-cycle spread (sharing x with ``axes``);
+        None draws the violins on the energy axes.
     """
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
     freqs = sorted(table["frequency_hz"].unique())
     xs = sorted(table["compliance_mrad_per_nm"].unique())
-    width = 0.35 * float(np.min(np.diff(xs))) if len(xs) > 1 else 0.5
+    width = 0.6 * float(np.min(np.diff(xs))) if len(xs) > 1 else 0.5
     axes = np.atleast_1d(axes)
-    for ax, f in zip(axes, freqs):
-        d = table[table.frequency_hz == f]
-        data = [d[d.compliance_mrad_per_nm == x]["electrical_j"].to_numpy() for x in xs]
+    spread = None if spread_axes is None else np.atleast_1d(spread_axes)
+
+    def violins(ax, data):
         parts = ax.violinplot(data, positions=xs, widths=width, showextrema=False)
         for body in parts["bodies"]:
             body.set_facecolor("C0")
@@ -166,6 +199,20 @@ def plot_figure7(axes, table: pd.DataFrame, curves: dict | None = None, optima: 
         for x, e in zip(xs, data):
             for val, lw in ((e.min(), 0.8), (e.max(), 0.8), (e.mean(), 1.8)):
                 ax.hlines(val, x - width / 3, x + width / 3, color="k", lw=lw)
+
+    dev_max = 0.0
+    for k, (ax, f) in enumerate(zip(axes, freqs)):
+        d = table[table.frequency_hz == f]
+        data = [d[d.compliance_mrad_per_nm == x]["electrical_j"].to_numpy() for x in xs]
+        if spread is None:
+            violins(ax, data)
+        else:
+            ax.plot(xs, [e.mean() for e in data], "o", color="C0", ms=6, zorder=3)
+            dev = [1e3 * (e - e.mean()) for e in data]
+            violins(spread[k], dev)
+            spread[k].axhline(0, color="k", lw=0.6, zorder=0)
+            spread[k].set_ylabel("cycle − mean\n[mJ]", fontsize=9)
+            dev_max = max(dev_max, max(float(np.abs(v).max()) for v in dev))
         conv = d.groupby("compliance_mrad_per_nm")["convex_j"].mean()
         ax.plot(conv.index, conv.to_numpy(), "D", color="C1", ms=5, zorder=3)
         if curves is not None and f in curves:
@@ -178,14 +225,21 @@ def plot_figure7(axes, table: pd.DataFrame, curves: dict | None = None, optima: 
                             xytext=(8, 18), textcoords="offset points", color="C3", fontsize=8)
         ax.set_title(f"{f:g} Hz", fontsize=10)
         ax.set_ylabel("energy per cycle [J]")
-        # zoom on the stacks (a zero-based axis collapses the violins to ticks)
+        # zoom on the stacks (a zero-based axis hides the differences the figure is about)
         vals = np.concatenate([np.concatenate(data), conv.to_numpy()])
         lo, hi = float(np.min(vals)), float(np.max(vals))
         pad = 0.25 * (hi - lo) if hi > lo else 0.05 * abs(hi) + 1e-9
         ax.set_ylim(lo - pad, hi + pad)
-        ax.set_xlim(min(xs) - 2 * width, max(xs) + 2 * width)
-    axes[-1].set_xlabel("compliance α [mrad/(N·m)]")
-    handles = [Patch(facecolor="C0", alpha=0.45, label="electrical ∫i·v dt per cycle (violin: min, mean, max)"),
+        ax.set_xlim(min(xs) - 1.5 * width, max(xs) + 1.5 * width)
+    (axes if spread is None else spread)[-1].set_xlabel("compliance α [mrad/(N·m)]")
+    if spread is None:
+        first = Patch(facecolor="C0", alpha=0.45, label="electrical ∫i·v dt per cycle (violin: min, mean, max)")
+    else:
+        for sax in spread:  # one scale for every frequency, so the spreads compare
+            sax.set_ylim(-1.2 * dev_max, 1.2 * dev_max)
+        first = Line2D([], [], color="C0", marker="o", ls="none", ms=6,
+                       label="electrical ∫i·v dt per cycle, stack mean (violins below: each cycle − the mean)")
+    handles = [first,
                Line2D([], [], color="C1", marker="D", lw=1.4, label="eq. 9 of the measured trajectories (◆ per stack)"),
                Line2D([], [], color="C3", marker="*", ls="--", ms=10, label="eq. 9 optimum")]
     axes[0].figure.legend(handles=handles, loc="outside upper center", ncol=2, fontsize=8,
