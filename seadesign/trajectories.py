@@ -15,7 +15,6 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import savgol_filter
 
 from ._checks import MAX_MAGNITUDE, as_bool, as_array, as_bounded, as_float, as_int, as_positive, same_length
 
@@ -451,6 +450,8 @@ class LoadTrajectory:
         else:
             if w > t.size:
                 raise ValueError(f"smoothing_window must be at most the number of samples ({t.size}), got {w}")
+            from scipy.signal import savgol_filter  # here: importing scipy.signal costs ~3 s of CPU per process
+
             dq = savgol_filter(q, w, 3, deriv=1, delta=dt, mode="interp")
             ddq = savgol_filter(q, w, 3, deriv=2, delta=dt, mode="interp")
             dtau = savgol_filter(tau, w, 3, deriv=1, delta=dt, mode="interp")
