@@ -2,7 +2,10 @@ r"""Choosing the actuator: motor × gear ratio × series spring, under every lim
 
 :func:`design_actuator` designs, for every motor of the catalogue (``seadesign.motors``)
 and every gear ratio, the globally optimal series spring (:func:`~seadesign.design.design_spring`:
-eq. 9 summed over the activities with their weights) under the motor's and driver's limits —
+by default the true model, eq. 8 summed over the activities with their weights under every
+limit with the transmission's Coulomb friction kept; ``model="convex"`` for the paper's
+stand-in, eq. 9 with the limits' friction neglected, whose designs are then checked with
+friction kept and called feasible only if they pass) under the motor's and driver's limits —
 maximum speed (eq. 7), supply voltage (eq. 5, optionally with :math:`L\,di/dt`), RMS current
 (the thermal limit) and peak current, each applied when the catalogue publishes the rating —
 and returns a :class:`Selection`: a tidy table of every candidate (feasible, or the
@@ -41,7 +44,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._checks import as_array, as_bool, as_float, as_int, as_nonnegative, as_positive
-from .design import InfeasibleDesignError, SolverError, design_spring
+from .design import FEASIBILITY_RTOL, InfeasibleDesignError, SolverError, design_spring
 from .selection import _tasks
 from .thermal import ABSOLUTE_ZERO_C, MODEL_CEILING_C
 from .model import motor_current_a
@@ -189,34 +192,40 @@ def hour_winding_temperature_c(m: Motor, act: ActuatorParams, rms_current_a: flo
     return float(res.winding_c[-1])
 
 
-def _one(m: Motor, r: float, tasks, base: dict, limits, inductance, extra, segments, design_kw) -> dict:
+def _one(m: Motor, r: float, tasks, base: dict, limits, inductance, extra, segments, model, design_kw) -> dict:
     act = candidate_actuator(m, r, **base)
     kw, applied = _limits_for(m, act, limits, inductance, extra)
-    row = {"motor": m.name, "gear_ratio": float(r), "limits": ", ".join(applied)}
+    row = {"motor": m.name, "gear_ratio": float(r), "limits": ", ".join(applied), "model": model}
     wsum = sum(t.weight for t in tasks)
+    none = dict(feasible=False, feasible_stand_in=False, compliance_mrad_per_nm=np.nan, energy_j=np.nan,
+                energy_convex_j=np.nan, energy_exact_j=np.nan, energy_no_regen_j=np.nan, rms_current_a=np.nan,
+                peak_velocity_rad_per_s=np.nan, method="", _design=None)
     try:
-        d = design_spring(tasks, act, segments=segments, **kw, **design_kw)
+        d = design_spring(tasks, act, segments=segments, model=model, **kw, **design_kw)
     except InfeasibleDesignError as exc:
-        row.update(feasible=False, binding=", ".join(exc.conflicts), compliance_mrad_per_nm=np.nan,
-                   energy_convex_j=np.nan, energy_exact_j=np.nan, energy_no_regen_j=np.nan, rms_current_a=np.nan,
-                   peak_velocity_rad_per_s=np.nan, method="", _design=None)
+        row.update(binding=", ".join(exc.conflicts), **none)
         return row
     except SolverError as exc:
-        row.update(feasible=False, binding=f"solver: {exc.status}", compliance_mrad_per_nm=np.nan,
-                   energy_convex_j=np.nan, energy_exact_j=np.nan, energy_no_regen_j=np.nan, rms_current_a=np.nan,
-                   peak_velocity_rad_per_s=np.nan, method="", _design=None)
+        row.update(binding=f"solver: {exc.status}", **none)
         return row
     comp = d.spring.compliance_rad_per_nm if segments == 1 else float(np.max(d.spring.compliances_rad_per_nm))
-    row.update(feasible=True, binding=", ".join(d.active_constraints) or "none",
-               compliance_mrad_per_nm=1e3 * comp, energy_convex_j=d.energy_convex_j / wsum,
+    # called feasible only if every limit holds with friction kept (a stand-in design may break one)
+    broken = [f"{k} {v:.4g} > {b:.4g}" for k, (v, b) in d.limits_with_friction.items()
+              if not v <= b * (1 + FEASIBILITY_RTOL)]
+    row.update(feasible=not broken, feasible_stand_in=True,
+               binding="breaks with friction kept: " + ", ".join(broken) if broken
+               else ", ".join(d.active_constraints) or "none",
+               compliance_mrad_per_nm=1e3 * comp,
+               energy_j=(d.energy_exact_j if model == "true" else d.energy_convex_j) / wsum,
+               energy_convex_j=d.energy_convex_j / wsum,
                energy_exact_j=d.energy_exact_j / wsum, energy_no_regen_j=d.energy_no_regen_j / wsum,
                rms_current_a=_rms_current_mix(tasks, act, d.spring),
                peak_velocity_rad_per_s=d.peak_velocity_rad_per_s, method=d.method, _design=d)
     return row
 
 
-def _chunk(jobs, tasks, base, limits, inductance, extra, segments, design_kw):
-    return [_one(m, r, tasks, base, limits, inductance, extra, segments, design_kw) for m, r in jobs]
+def _chunk(jobs, tasks, base, limits, inductance, extra, segments, model, design_kw):
+    return [_one(m, r, tasks, base, limits, inductance, extra, segments, model, design_kw) for m, r in jobs]
 
 
 @dataclass(frozen=True)
@@ -226,15 +235,18 @@ class Selection:
     Attributes
     ----------
     candidates : pandas.DataFrame
-        One row per motor × gear ratio: ``motor``, ``gear_ratio``, ``limits`` (applied),
-        ``feasible``, ``binding`` (active constraints of a feasible design, or those in conflict),
-        ``compliance_mrad_per_nm`` (largest segment's for a nonlinear spring),
-        ``energy_convex_j`` (eq. 9), ``energy_exact_j`` (eq. 8), ``energy_no_regen_j`` — all per
-        cycle, weighted mean over the tasks [J] — ``rms_current_a`` (activity mix, with friction)
-        and ``peak_velocity_rad_per_s``, and ``method`` (the solver of a feasible design: ``"exact"``
-        or ``"cvxpy"``; empty for an infeasible one).
+        One row per motor × gear ratio: ``motor``, ``gear_ratio``, ``limits`` (applied), ``model``,
+        ``feasible`` (every limit met with friction kept), ``feasible_stand_in`` (a design was
+        found under the model's own limits: for the stand-in a design that then breaks a limit
+        with friction kept has ``feasible`` False), ``binding`` (active constraints of a feasible
+        design, those in conflict, or "breaks with friction kept: …" with the values),
+        ``compliance_mrad_per_nm`` (largest segment's for a nonlinear spring), ``energy_j`` (the
+        model's energy: eq. 8 for ``"true"``, eq. 9 for ``"convex"``), ``energy_convex_j``
+        (eq. 9), ``energy_exact_j`` (eq. 8), ``energy_no_regen_j`` — all per cycle, weighted mean
+        over the tasks [J] — ``rms_current_a`` (activity mix, with friction) and
+        ``peak_velocity_rad_per_s``, and ``method`` (the solver of a design; empty without one).
     best : pandas.DataFrame
-        The best feasible candidate of each motor (lowest eq. 9), with the motor's size measure,
+        The best feasible candidate of each motor (lowest ``energy_j``), with the motor's size measure,
         its hour-long winding temperature (eq. 6, NaN without thermal data), the motor's maximum
         winding temperature, and ``pareto`` (on the energy–size front).
     designs : dict
@@ -245,6 +257,8 @@ class Selection:
         Axis label.
     elapsed_s : float
         Wall time of the sweep [s].
+    model : str
+        ``"true"`` or ``"convex"``: the model the springs were designed on.
     """
 
     candidates: object
@@ -253,6 +267,7 @@ class Selection:
     size: str
     size_label: str
     elapsed_s: float
+    model: str = "true"
 
     @property
     def pareto(self):
@@ -276,7 +291,7 @@ class Selection:
         """The motor of the lowest-energy feasible candidate overall."""
         if self.best.empty:
             raise InfeasibleDesignError("no motor has a feasible candidate", [])
-        return str(self.best.sort_values("energy_convex_j").iloc[0]["motor"])
+        return str(self.best.sort_values("energy_j").iloc[0]["motor"])
 
 
 def design_actuator(tasks, motors=None, gear_ratios=None, *, weights=None, coulomb_friction_nm: float,
@@ -284,7 +299,7 @@ def design_actuator(tasks, motors=None, gear_ratios=None, *, weights=None, coulo
                     limits=LIMITS, inductance: bool = False, max_elongation_rad: float | None = None,
                     size: str = "continuous_torque_nm", transmission: dict | None = None,
                     ambient_temperature_c: float = 25.0, n_jobs: int | None = None, progress: bool = True,
-                    **design_kwargs) -> Selection:
+                    model: str = "true", **design_kwargs) -> Selection:
     r"""Co-select motor, gear ratio and series spring for one or several activities.
 
     Parameters
@@ -305,16 +320,17 @@ def design_actuator(tasks, motors=None, gear_ratios=None, *, weights=None, coulo
     direction_dependent : bool, default False
         ``True``: :math:`\eta` driving, :math:`1/\eta` back-driven
         (:meth:`~seadesign.parameters.ActuatorParams.with_gear_efficiency`); the design minimises
-        its convex approximation (eq. 9 with a load-dependent Coulomb level) and the table's
-        ``energy_exact_j`` is the exact energy.
+        exact energy (eq. 8) with the true model, its convex approximation (eq. 9 with a
+        load-dependent Coulomb level) with ``model="convex"``.
     segments : int, default 1
         1 for a linear series spring; more for a piecewise-linear one.
     limits : sequence of str, default all of ``LIMITS``
         Which limits to apply: ``"velocity"`` (the motor's maximum speed), ``"voltage"`` (its
         nominal voltage), ``"rms_current"`` (its continuous current, or :math:`\tau_{cont}/k_t`
         when only the torque is published), ``"current"`` (its peak current, when published —
-        none of the present records publishes one). All neglect the transmission's Coulomb
-        friction (:mod:`seadesign.design.drive_limits`).
+        none of the present records publishes one). Met with the transmission's Coulomb friction
+        kept (the true model), or neglected in the design and checked with it (``model="convex"``;
+        :mod:`seadesign.design.drive_limits`).
     inductance : bool, default False
         Include :math:`L\,di/dt` in the voltage limit (motors with a published inductance).
     max_elongation_rad : float, optional
@@ -331,6 +347,10 @@ def design_actuator(tasks, motors=None, gear_ratios=None, *, weights=None, coulo
         never parallelises; default: all cores.
     progress : bool, default True
         Show a tqdm progress bar.
+    model : {"true", "convex"}, default "true"
+        ``"true"``: each spring minimises eq. 8 under every limit with friction kept (linear
+        springs, ``segments=1``). ``"convex"``: the paper's stand-in (eq. 9, limits with friction
+        neglected; needed for ``segments > 1``), every design checked with friction kept.
     **design_kwargs
         More arguments of :func:`~seadesign.design.design_spring` (``objective``, ``aggregate``,
         ``compliance_tolerance``, ``max_torque_nm``, ...).
@@ -370,6 +390,12 @@ def design_actuator(tasks, motors=None, gear_ratios=None, *, weights=None, coulo
     if missing:
         raise ValueError(f"size={size!r} is not published for motor(s) {missing}; choose another size measure")
     segments = as_int("segments", segments, minimum=1)
+    if model not in ("true", "convex"):
+        raise ValueError(f"model must be 'true' (eq. 8, limits with friction kept) or 'convex' (the paper's "
+                         f"stand-in), got {model!r}")
+    if model == "true" and segments > 1:
+        raise ValueError(f"design_actuator(model='true') designs linear springs; segments={segments} needs "
+                         "model='convex' (the stand-in; its designs are checked with friction kept)")
     ambient_temperature_c = as_float("ambient_temperature_c", ambient_temperature_c)
     if not ABSOLUTE_ZERO_C < ambient_temperature_c < MODEL_CEILING_C:
         raise ValueError(f"ambient_temperature_c must be a temperature in ({ABSOLUTE_ZERO_C}, {MODEL_CEILING_C}) °C, "
@@ -379,7 +405,7 @@ def design_actuator(tasks, motors=None, gear_ratios=None, *, weights=None, coulo
                 direction_dependent=as_bool("direction_dependent", direction_dependent), **(transmission or {}))
     extra = {} if max_elongation_rad is None else {"max_elongation_rad": max_elongation_rad}
     jobs = [(m, float(r)) for m in motor_list for r in ratios]
-    args = (task_list, base, tuple(limits), as_bool("inductance", inductance), extra, segments, design_kwargs)
+    args = (task_list, base, tuple(limits), as_bool("inductance", inductance), extra, segments, model, design_kwargs)
     parallel = len(jobs) > PARALLEL_THRESHOLD and n_jobs != 1
     if parallel:
         from joblib import Parallel, delayed
@@ -401,7 +427,7 @@ def design_actuator(tasks, motors=None, gear_ratios=None, *, weights=None, coulo
         sub = cand[(cand["motor"] == name) & cand["feasible"]]
         if sub.empty:
             continue
-        k = int(sub["energy_convex_j"].idxmin())
+        k = int(sub["energy_j"].idxmin())
         m = by_name[name]
         d = designs_all[k]
         designs[name] = d
@@ -414,8 +440,8 @@ def design_actuator(tasks, motors=None, gear_ratios=None, *, weights=None, coulo
         best_rows.append(row)
     best = pd.DataFrame(best_rows)
     if not best.empty:
-        best["pareto"] = pareto_mask(best["energy_convex_j"], best[size])
-    return Selection(cand, best, designs, size, SIZE_MEASURES[size], time.perf_counter() - t0)
+        best["pareto"] = pareto_mask(best["energy_j"], best[size])
+    return Selection(cand, best, designs, size, SIZE_MEASURES[size], time.perf_counter() - t0, model)
 
 
 def _motors(motors) -> list:

@@ -253,7 +253,9 @@ MOTORS = ["tmotor_u8_kv100_table_i", "maxon_ec4pole32_hd_220w_48v"]
 RATIOS = np.geomspace(20, 300, 12)
 
 
-def _brute_force(tasks, weights, motors, ratios, eta=1.0):
+def _brute_force(tasks, weights, motors, ratios, eta=1.0, model="convex"):
+    """The best ratio of each motor by designing every candidate alone (a stand-in design counts only if it meets
+    every limit with friction kept)."""
     best = {}
     for name in motors:
         m = CAT[name]
@@ -262,19 +264,47 @@ def _brute_force(tasks, weights, motors, ratios, eta=1.0):
             kw = dict(max_velocity_rad_per_s=True, max_voltage_v=True,
                       max_rms_current_a=m.continuous_current_a if m.continuous_current_a is not None else True)
             try:
-                d = design_spring(tasks, a, weights=weights, **kw)
+                d = design_spring(tasks, a, weights=weights, model=model, **kw)
             except InfeasibleDesignError:
                 continue
-            e = d.energy_convex_j / sum(weights)
+            if not d.feasible_with_friction:
+                continue
+            e = (d.energy_exact_j if model == "true" else d.energy_convex_j) / sum(weights)
             if name not in best or e < best[name][1]:
                 best[name] = (r, e)
     return best
 
 
-def test_co_selection_matches_brute_force():
+def test_co_selection_on_the_true_model_matches_brute_force():
     tasks, weights = [WALK, STAIRS], [0.8, 0.2]
     sel = design_actuator(tasks, MOTORS, RATIOS, weights=weights, coulomb_friction_nm=0.036, gear_efficiency=0.9,
                           progress=False)
+    assert sel.model == "true" and set(sel.candidates["model"]) == {"true"}
+    ref = _brute_force(tasks, weights, MOTORS, RATIOS, eta=0.9, model="true")
+    assert ref and set(sel.best["motor"]) == set(ref)
+    for _, row in sel.best.iterrows():
+        assert row["gear_ratio"] == pytest.approx(ref[row["motor"]][0])
+        assert row["energy_j"] == row["energy_exact_j"] == pytest.approx(ref[row["motor"]][1], rel=1e-12)
+    assert (sel.candidates["feasible"] == sel.candidates["feasible_stand_in"]).all()  # the true model's own limits
+    assert sel.winner == sel.best.sort_values("energy_exact_j").iloc[0]["motor"]
+
+
+def test_co_selection_stand_in_never_calls_a_design_feasible_that_breaks_with_friction():
+    tasks, weights = [WALK, STAIRS], [0.8, 0.2]
+    sel = design_actuator(tasks, MOTORS, RATIOS, weights=weights, coulomb_friction_nm=0.036, gear_efficiency=0.9,
+                          progress=False, model="convex")
+    c = sel.candidates
+    assert not (c["feasible"] & ~c["feasible_stand_in"]).any()
+    assert (c["feasible_stand_in"] & ~c["feasible"]).sum() >= 1  # these inputs have a stand-in design that breaks
+    for (name, r), d in zip(zip(c["motor"], c["gear_ratio"]), c.itertuples()):
+        if d.feasible_stand_in and not d.feasible:
+            assert d.binding.startswith("breaks with friction kept: "), d.binding
+
+
+def test_co_selection_matches_brute_force():
+    tasks, weights = [WALK, STAIRS], [0.8, 0.2]
+    sel = design_actuator(tasks, MOTORS, RATIOS, weights=weights, coulomb_friction_nm=0.036, gear_efficiency=0.9,
+                          progress=False, model="convex")
     ref = _brute_force(tasks, weights, MOTORS, RATIOS, eta=0.9)
     assert set(sel.best["motor"]) == set(ref)
     for _, row in sel.best.iterrows():
@@ -289,11 +319,18 @@ def test_co_selection_matches_brute_force():
     assert sel.winner == sel.best.sort_values("energy_convex_j").iloc[0]["motor"]
 
 
+def test_co_selection_refuses_a_nonlinear_spring_on_the_true_model_by_name():
+    with pytest.raises(ValueError, match="segments=6 needs model='convex'"):
+        design_actuator([WALK], MOTORS, RATIOS, coulomb_friction_nm=0.036, segments=6, progress=False)
+    with pytest.raises(ValueError, match="model must be"):
+        design_actuator([WALK], MOTORS, RATIOS, coulomb_friction_nm=0.036, model="exact", progress=False)
+
+
 def test_co_selection_nonlinear_springs_take_the_exact_solver():
     """Every feasible nonlinear candidate of a multi-task sweep with the thermal limit is designed by the exact
     decomposition, and it is no worse than the linear spring at the same motor and ratio."""
     tasks, weights = [WALK, STAIRS], [0.8, 0.2]
-    kw = dict(weights=weights, coulomb_friction_nm=0.036, progress=False)
+    kw = dict(weights=weights, coulomb_friction_nm=0.036, progress=False, model="convex")
     lin = design_actuator(tasks, MOTORS, RATIOS, **kw)
     nl = design_actuator(tasks, MOTORS, RATIOS, segments=6, **kw)
     ok = nl.candidates["feasible"]
