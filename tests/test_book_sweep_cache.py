@@ -98,3 +98,12 @@ def test_the_code_digest_follows_every_source_file(tmp_path):
     assert reproduction._code_digest(pkg) == before
     (pkg / "c.py").write_text("")
     assert reproduction._code_digest(pkg) != before
+
+
+def test_an_unwritable_cache_folder_still_returns_the_sweep(setup, calls, tmp_path, monkeypatch):
+    blocker = tmp_path / "not_a_folder"
+    blocker.write_text("")
+    monkeypatch.setenv("SEADESIGN_CACHE_DIR", str(blocker / "cache"))  # mkdir under a file fails
+    act = ActuatorParams.table_i()
+    out = reproduction.virtual_sweep(setup, act, *SWEEP)
+    assert calls[0] == 1 and len(out) == SWEEP[3]

@@ -478,12 +478,15 @@ def _cached_sweep(key: dict, compute) -> pd.DataFrame:
     except (OSError, ValueError, KeyError, TypeError):
         pass  # no file yet, or one this code cannot read: simulate
     out = compute()
-    folder.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(f".{os.getpid()}.tmp")
-    # json writes a float as its repr, which reads back bit for bit
-    tmp.write_text(json.dumps({"key": text, "order": list(out.columns),
-                               "columns": {c: [float(v) for v in out[c]] for c in out.columns}}))
-    os.replace(tmp, path)  # atomic: a notebook running at the same time reads the old file or the new one
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        # json writes a float as its repr, which reads back bit for bit
+        tmp.write_text(json.dumps({"key": text, "order": list(out.columns),
+                                   "columns": {c: [float(v) for v in out[c]] for c in out.columns}}))
+        os.replace(tmp, path)  # atomic: a notebook running at the same time reads the old file or the new one
+    except OSError:
+        pass  # a read-only checkout: the result is still returned, the next call simulates again
     return out
 
 
