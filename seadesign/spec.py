@@ -4,8 +4,8 @@
 :class:`~seadesign.design.SpringDesign` or a :class:`~seadesign.actuator.Selection` (its
 winner, or a named motor):
 
-* the spring: compliance and stiffness, or for a nonlinear spring each segment's and the
-  torque–deflection curve (with the count of rigid segments);
+* the spring: compliance and stiffness, or for a nonlinear spring each segment's, the
+  torque–deflection curve, the count of rigid segments and the segments that hold no sample;
 * energies per cycle — eq. 8 (exact), eq. 9 (convex), eq. 8 without regeneration — against the
   rigid actuator (compliance 0), with the saving; the weighted *mean* over the tasks (weights
   normalised, energy per cycle as :func:`~seadesign.actuator.design_actuator` reports it) and
@@ -199,11 +199,9 @@ def spec_sheet(obj, *, duration_s: float = 3600.0, thermal=None, max_winding_tem
 # ----------------------------------------------------------------------------- contents
 
 def _motor_record(motor):
-    if motor is None:
-        return None
     from .motors import Motor, load_catalogue
 
-    if isinstance(motor, Motor):
+    if motor is None or isinstance(motor, Motor):
         return motor
     if not isinstance(motor, str):
         raise TypeError(f"motor must be a catalogue motor name or a Motor, got {type(motor).__name__}")
@@ -211,8 +209,7 @@ def _motor_record(motor):
 
 
 def _tasks(design):
-    tasks, act = design._tasks, design._actuator
-    return [(t, t.actuator or act) for t in tasks]
+    return [(t, t.actuator or design._actuator) for t in design._tasks]
 
 
 def _weights(design):
@@ -235,7 +232,7 @@ def _spring(design) -> dict:
     curve = [float(x) for x in sp.elongation_rad(b)] if hasattr(sp, "elongation_rad") else None
     return {"type": "piecewise-linear", "segments": int(sp.n_segments), "breakpoints_nm": b.tolist(),
             "compliances_rad_per_nm": a.tolist(), "stiffnesses_nm_per_rad": k.tolist(),
-            "rigid_segments": int(np.sum(a == 0)),
+            "rigid_segments": len(design.rigid_segments), "empty_segments": list(design.empty_segments),
             "curve": {"torque_nm": b.tolist(), "elongation_rad": curve}}
 
 
@@ -323,8 +320,7 @@ def _rms_current(design) -> float:
     num = den = 0.0
     for (t, act), w in zip(_tasks(design), _weights(design)):
         i = motor_current_a(t.trajectory, act, design.spring, friction=True)
-        share = w * t.trajectory.duration_s
-        num, den = num + share * float(np.mean(i * i)), den + share
+        num, den = num + w * t.trajectory.duration_s * float(np.mean(i * i)), den + w * t.trajectory.duration_s
     return math.sqrt(num / den) if den > 0 else 0.0
 
 
@@ -381,6 +377,7 @@ def _motor(design, record) -> dict:
 
 def _design_data(design, record) -> dict:
     from .design import FEASIBILITY_RTOL
+    from .design.problem import NONLINEAR_MIN_COMPLIANCE_RAD_PER_NM as FLOOR
 
     rows = _task_rows(design)
     ratios = {k: (v / b if b > 0 else math.inf) for k, (v, b) in design.constraints.items()}
@@ -397,9 +394,12 @@ def _design_data(design, record) -> dict:
                             "tightest_ratio": ratios.get(worst) if worst else None,
                             "checked": "every constraint evaluated at the returned spring, worst task and scenario"},
             "notes": []}
-    sp = data["spring"]
-    if sp["type"] != "linear" and sp["rigid_segments"]:
-        data["notes"].append(f"{sp['rigid_segments']} of {sp['segments']} segments are rigid (zero compliance)")
+    sp, notes = data["spring"], data["notes"]
+    if sp["type"] != "linear":  # rigid (at most the default smallest compliance) and empty segments, if any
+        notes += [f"{sp['rigid_segments']} of {sp['segments']} segments are rigid (compliance at most {FLOOR:g} "
+                  "rad/(N·m))"] * bool(sp["rigid_segments"])
+        notes += [f"segments {sp['empty_segments']} hold no sample of the load: no data set their "
+                  "compliance"] * bool(sp["empty_segments"])
     for r in data["limits"]:
         if r["met"] is False:
             data["notes"].append(f"{r['quantity']} with Coulomb friction kept, {r['value_with_friction']:.4g} "

@@ -256,7 +256,10 @@ def test_direct_qp_relative_accuracy_on_a_tiny_energy():
     tdd = 1e-4 * np.array([0, -7.46, 1.13, 0, 0, 0, 3.50, 0, 0, -10.06, -0.52, 0])
     tr = sd.LoadTrajectory(t, z, z, np.full(n, -1.06e-5), np.full(n, 6.6e-6), td, tdd, periodic=True)
     act = sd.ActuatorParams.table_i().replace(gear_ratio=7.3)
-    kw = dict(segments=3, max_velocity_rad_per_s=1.0, min_compliance_rad_per_nm=0.001)
+    # the default equal-width segments of this constant torque, given explicitly: two hold no sample, which the
+    # default segments now refuse (the case is about the QP's accuracy, not the segments)
+    kw = dict(segments=3, breakpoints_nm=np.linspace(0.0, 6.6e-6, 4), max_velocity_rad_per_s=1.0,
+              min_compliance_rad_per_nm=0.001)
     exact = design_spring(tr, act, **kw).objective_value
     qp = design_spring(tr, act, method="cvxpy", **kw)
     assert qp.solver == "CLARABEL (direct QP)"

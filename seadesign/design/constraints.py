@@ -25,7 +25,7 @@ import numpy as np
 
 
 __all__ = ["Constraint", "VelocityLimit", "TorqueLimit", "VoltageLimit", "ElongationLimit", "PowerBound",
-           "sample_intervals", "interval_affine", "interval_norm"]
+           "StiffnessRatioLimit", "sample_intervals", "interval_affine", "interval_norm"]
 
 
 def sample_intervals(slope, offset, bound):
@@ -449,3 +449,75 @@ class PowerBound(Constraint):
         t = tau.offset + cp.multiply(tau.slope, a)
         v = dq.offset + cp.multiply(dq.slope, a)
         return [(k1 / self.bound) * cp.square(t) + (k2 / self.bound) * cp.square(v) <= 1.0]
+
+
+@dataclass(frozen=True)
+class StiffnessRatioLimit(Constraint):
+    r"""A bound on the stiffness change between neighbouring segments of a nonlinear spring [-].
+
+    :math:`\alpha_{k+1} \le \rho\,\alpha_k` and :math:`\alpha_k \le \rho\,\alpha_{k+1}` for every
+    pair of neighbouring segments (:math:`\rho \ge 1`): linear in the compliances, hence convex; a
+    spring whose stiffness jumps by more than :math:`\rho` from one segment to the next cannot be
+    made. Its value is the largest neighbour ratio :math:`\max_k \max(\alpha_{k+1}/\alpha_k,
+    \alpha_k/\alpha_{k+1})` (1 for a linear spring; inf where one of two neighbours is rigid and the
+    other is not). Only the CVXPY program states it (the decomposition solvers do not split it).
+    """
+
+    bound: float
+    name: str = "max_stiffness_ratio"
+
+    #: Compliances enter the CVXPY constraints in mrad/(N·m), so that its tolerance is relative.
+    _SCALE = 1e3
+
+    def value(self, sc, alpha):
+        """Largest ratio of neighbouring segments' compliances (the same as their stiffnesses') [-].
+
+        Parameters
+        ----------
+        sc : Scenario
+            One task at one compliance scale (the ratio does not depend on it).
+        alpha : ndarray, shape (m,)
+            Design vector: the compliance of each of the m segments [rad/(N·m)] (m = 1: linear).
+        """
+        a = np.asarray(alpha, dtype=float).ravel()
+        if a.size < 2:
+            return 1.0
+        lo, hi = np.minimum(a[:-1], a[1:]), np.maximum(a[:-1], a[1:])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r = np.where(hi == 0, 1.0, hi / lo)
+        return float(np.max(r))
+
+    def interval(self, sc):
+        """``(-inf, inf)``: a linear spring has no neighbours (every compliance meets the bound).
+
+        Parameters
+        ----------
+        sc : Scenario
+            One task at one compliance scale.
+        """
+        return -np.inf, np.inf
+
+    def cvxpy(self, sc, alpha):
+        """The two linear constraints per neighbouring pair (none for a linear spring).
+
+        Parameters
+        ----------
+        sc : Scenario
+            One task at one compliance scale (the constraints do not depend on it).
+        alpha : cvxpy.Variable, shape (m,)
+            The design variable, one compliance per segment [rad/(N·m)].
+        """
+        if alpha.shape[0] < 2:
+            return []
+        a = self._SCALE * alpha
+        return [a[1:] <= self.bound * a[:-1], a[:-1] <= self.bound * a[1:]]
+
+    def tightened(self, factor: float) -> "Constraint":
+        """The same constraint with ``bound - 1`` times ``factor`` (a ratio stays at least 1).
+
+        Parameters
+        ----------
+        factor : float
+            Multiplier of ``bound - 1`` [-] (below 1 tightens).
+        """
+        return StiffnessRatioLimit(1.0 + (self.bound - 1.0) * factor, self.name)

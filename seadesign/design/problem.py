@@ -27,7 +27,8 @@ from .errors import InfeasibleDesignError
 from .segmentation import segmentation
 
 __all__ = ["Task", "Scenario", "DesignProblem", "as_tasks", "default_breakpoints", "compliance_bounds",
-           "resolve_breakpoints", "normalised"]
+           "resolve_breakpoints", "normalised", "empty_segments", "check_segments_hold_samples",
+           "NONLINEAR_MIN_COMPLIANCE_RAD_PER_NM"]
 
 
 @dataclass(frozen=True)
@@ -144,16 +145,27 @@ def default_breakpoints(tasks_or_traj, segments: int) -> np.ndarray:
     return np.linspace(lo, hi, segments + 1)
 
 
-def compliance_bounds(min_compliance_rad_per_nm, max_compliance_rad_per_nm):
+#: The default smallest compliance of a nonlinear spring's segments [rad/(N·m)]: a stiffness of at
+#: most 1e6 N·m/rad (0.1 mrad at 100 N·m, rigid in practice), so that every segment can be inverted
+#: (``spring.torque_nm(deflection)``); a linear spring's default is 0 (the rigid actuator).
+NONLINEAR_MIN_COMPLIANCE_RAD_PER_NM = 1e-6
+
+
+def compliance_bounds(min_compliance_rad_per_nm, max_compliance_rad_per_nm, segments: int = 1):
     """The checked compliance bounds ``(lower, upper)`` [rad/(N·m)] (``upper`` None: none), or the conflict.
 
     Parameters
     ----------
-    min_compliance_rad_per_nm : float
-        Lower bound, ``>= 0``.
+    min_compliance_rad_per_nm : float or None
+        Lower bound, ``>= 0``; None: 0 for a linear spring, ``NONLINEAR_MIN_COMPLIANCE_RAD_PER_NM``
+        for a nonlinear one (``segments > 1``), which keeps every segment invertible.
     max_compliance_rad_per_nm : float or None
         Upper bound, ``> 0``, or None.
+    segments : int, default 1
+        Segments of the spring.
     """
+    if min_compliance_rad_per_nm is None:
+        min_compliance_rad_per_nm = NONLINEAR_MIN_COMPLIANCE_RAD_PER_NM if segments > 1 else 0.0
     lower = as_nonnegative("min_compliance_rad_per_nm", min_compliance_rad_per_nm)
     upper = None if max_compliance_rad_per_nm is None else as_positive("max_compliance_rad_per_nm",
                                                                         max_compliance_rad_per_nm)
@@ -179,13 +191,17 @@ def resolve_breakpoints(tasks, segments: int, breakpoints_nm=None):
         return None
     if breakpoints_nm is None:
         if len(tasks) != 1:
-            return default_breakpoints(tasks, segments)
+            b = default_breakpoints(tasks, segments)
+            check_segments_hold_samples(tasks, b)
+            return b
         # one task: its default breakpoints, computed once per trajectory and segment count (read-only)
         store = cached_on(tasks[0].trajectory, "_default_breakpoints", dict)
         b = store.get(segments)
         if b is None:
-            b = store[segments] = default_breakpoints(tasks, segments)
+            b = default_breakpoints(tasks, segments)
+            check_segments_hold_samples(tasks, b)
             b.flags.writeable = False
+            store[segments] = b
         return b
     from ..springs import PiecewiseLinearSpring
 
@@ -193,6 +209,64 @@ def resolve_breakpoints(tasks, segments: int, breakpoints_nm=None):
     if b.size - 1 != segments:
         raise ValueError(f"breakpoints_nm gives {b.size - 1} segments but segments={segments}")
     return b if segments > 1 else None
+
+
+def empty_segments(tasks, breakpoints_nm) -> np.ndarray:
+    """The segments that hold no sample of any task's load torque (indices, increasing).
+
+    Parameters
+    ----------
+    tasks : list of Task
+        The tasks.
+    breakpoints_nm : ndarray, shape (m + 1,)
+        Increasing torque breakpoints [N·m] (the outer segments extend to ±inf).
+    """
+    from ..springs import _segment_index
+
+    b = np.asarray(breakpoints_nm, dtype=float)
+    held = np.zeros(b.size - 1, dtype=bool)
+    for t in tasks:
+        held[_segment_index(t.trajectory.torque_nm, b)] = True
+    return np.flatnonzero(~held)
+
+
+def check_segments_hold_samples(tasks, breakpoints_nm) -> None:
+    """Refuse default (equal-width) segments of which some hold no sample, and suggest a count that has none.
+
+    A segment no sample falls in has no energy of its own: its compliance is set only by the
+    elongation limit and the bounds (rigid, or any value), which no data support. The suggested
+    count is the largest below ``m`` whose equal-width segments all hold a sample (at most the
+    torque range over the largest torque step between neighbouring samples, cycle closed, always
+    qualifies).
+
+    Parameters
+    ----------
+    tasks : list of Task
+        The tasks.
+    breakpoints_nm : ndarray, shape (m + 1,)
+        The default breakpoints of ``m`` segments [N·m].
+
+    Raises
+    ------
+    ValueError
+        Naming how many segments are empty, which, and the suggested ``segments``.
+    """
+    m = np.size(breakpoints_nm) - 1
+    empty = empty_segments(tasks, breakpoints_nm)
+    if not empty.size:
+        return
+    tau = np.concatenate([t.trajectory.torque_nm for t in tasks])
+    lo, hi = min(float(tau.min()), 0.0), max(float(tau.max()), 0.0)
+    suggest = 1
+    for k in range(min(m - 1, np.unique(tau).size), 1, -1):  # k distinct torques fill at most k segments
+        if np.unique(np.searchsorted(np.linspace(lo, hi, k + 1)[1:-1], tau, side="right")).size == k:
+            suggest = k  # as default_breakpoints(tasks, k) and empty_segments would find, in one pass
+            break
+    shown = ", ".join(str(int(k)) for k in empty[:10]) + (", …" if empty.size > 10 else "")
+    n = sum(t.trajectory.torque_nm.size for t in tasks)
+    raise ValueError(f"segments={m}: {empty.size} of the {m} equal-width torque segments hold no sample of the "
+                     f"load ({n} samples; empty: {shown}), so no data set their compliance; segments={suggest} "
+                     "leaves none empty (or pass breakpoints_nm)")
 
 
 class _Once:

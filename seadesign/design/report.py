@@ -199,12 +199,41 @@ class SpringDesign:
 
         return spec_sheet(self, **options)
 
+    @property
+    def rigid_segments(self) -> tuple:
+        """Segments of a nonlinear spring at most ``NONLINEAR_MIN_COMPLIANCE_RAD_PER_NM`` compliant (rigid in
+        practice: a stiffness of 1e6 N·m/rad or more); ``()`` for a linear spring."""
+        from .problem import NONLINEAR_MIN_COMPLIANCE_RAD_PER_NM
+
+        if isinstance(self.spring, LinearSpring):
+            return ()
+        a = np.asarray(self.spring.compliances_rad_per_nm)
+        return tuple(int(k) for k in np.flatnonzero(a <= NONLINEAR_MIN_COMPLIANCE_RAD_PER_NM * (1 + 1e-9)))
+
+    @property
+    def empty_segments(self) -> tuple:
+        """Segments of a nonlinear spring that hold no sample of any task (given breakpoints only: the
+        default equal-width segments are refused when one is empty); ``()`` for a linear spring."""
+        from .problem import empty_segments
+
+        if isinstance(self.spring, LinearSpring):
+            return ()
+        return tuple(int(k) for k in empty_segments(self._tasks, self.spring.breakpoints_nm))
+
     def summary(self) -> str:
-        """A short human-readable report."""
+        """A short human-readable report: the spec sheet's headline (``spec().headline``), then the design's details.
+
+        The headline (rigid baseline, saving, tightest margin with friction kept, winding
+        temperature after an hour) costs a spec sheet's evaluation, tens of milliseconds.
+        """
         if isinstance(self.spring, LinearSpring):
             what = f"linear spring, compliance {1e3 * self.spring.compliance_rad_per_nm:.4g} mrad/(N·m)"
         else:
             what = f"nonlinear spring, {self.spring.n_segments} segments"
+            for label, seg in (("rigid", self.rigid_segments), ("holding no sample", self.empty_segments)):
+                if seg:
+                    shown = ", ".join(map(str, seg[:8])) + (", …" if len(seg) > 8 else "")
+                    what += f"; {len(seg)} {label} ({shown})"
         if self.optimum_unique is False:
             what += " (objective flat in compliance: not unique, smallest feasible compliance returned)"
         act = ", ".join(self.active_constraints) or "none"
@@ -215,6 +244,7 @@ class SpringDesign:
                       if not v <= b * (1 + FEASIBILITY_RTOL)]
             what += "; BREAKS with friction kept: " + ", ".join(broken)
         return (
+            f"{self.spec().headline}\n"
             f"{what}; energy {self.energy_convex_j:.4g} J (eq. 9), {self.energy_exact_j:.4g} J (eq. 8); "
             f"peak velocity {self.peak_velocity_rad_per_s:.4g} rad/s; peak elongation "
             f"{math.degrees(self.peak_elongation_rad):.3g} deg; active constraints: {act}; "
