@@ -179,6 +179,7 @@ def design_spring(
     method: str = "auto",
     solver: str | None = None,
     model: str = "convex",
+    knots=None,
 ) -> SpringDesign:
     """Globally optimal series spring for one or several load trajectories.
 
@@ -288,6 +289,14 @@ def design_spring(
         peak and RMS current, voltage without inductance; several tasks, weights and
         tolerances; ``objective="energy"``). Either way the result reports both energies and
         every limit with friction kept (:attr:`SpringDesign.limits_with_friction`).
+    knots : int or array_like, optional
+        A spring whose compliance is continuous in torque
+        (:class:`~seadesign.springs_continuous.ContinuousSpring`, hat functions on these torque
+        knots [N·m], or this many equally spaced over the tasks' torque range), its motor
+        acceleration with the :math:`\\alpha'(\\tau)\\dot\\tau^2` term: ``model="convex"`` minimises
+        eq. 9 with that term exactly (a QP, :mod:`~seadesign.design.continuous`), ``model="true"``
+        improves eq. 8 from there under the limits with friction kept, a local improvement without a
+        certificate (:mod:`~seadesign.design.continuous_true`). Not with ``segments > 1``.
 
     Returns
     -------
@@ -348,7 +357,7 @@ def design_spring(
     if model == "true" and (method == "cvxpy" or solver is not None):
         raise ValueError("model='true' is not a convex program: method='cvxpy' and solver do not apply to it")
     return dispatch(Request(tasks, actuator, obj, cons, segments, breakpoints, scales, aggregate, lower, upper,
-                            method, solver, model))
+                            method, solver, model, {} if knots is None else {"knots": knots}))
 
 
 def constraint_values(spring, traj, actuator: ActuatorParams, *, max_velocity_rad_per_s=None, velocity_norm="peak",

@@ -10,6 +10,8 @@ is adding an entry, and a problem no entry covers is refused with every entry's 
 ======================  ========  =======  ====================================================
 entry                   model     method   covers
 ======================  ========  =======  ====================================================
+continuous (true)       true      local    ``knots=``: eq. 8 improved locally from the stand-in
+continuous (stand-in)   convex    exact    ``knots=``: eq. 9 with the α' term, peak limits
 true model (linear)     true      exact    eq. 8, linear spring, peak/RMS limits with friction
 one-pass linear         convex    exact    eq. 9, linear, one task, peak limits
 one-pass nonlinear      convex    exact    eq. 9, nonlinear, one task, peak limits
@@ -110,6 +112,9 @@ class Solver:
         ``Request -> str or None``: None when it covers the request, else why not.
     run : callable
         ``Request -> SpringDesign or None``.
+    knots : bool, default False
+        Whether it designs the spring with continuous compliance (``design_spring(..., knots=...)``,
+        :mod:`~seadesign.design.continuous`); a request is only offered to the entries of its kind.
     """
 
     name: str
@@ -117,6 +122,7 @@ class Solver:
     method: str
     covers: Callable
     run: Callable
+    knots: bool = False
 
 
 def check_returned(table, alpha_min, alpha_max, lower, upper, mname):
@@ -279,7 +285,21 @@ def _general_result(req, alpha, mname, solver_used, status, elapsed):
 
 
 #: The solvers in order of preference: ``design_spring`` takes the first that matches and covers.
+def _covers_continuous(req):
+    from . import continuous
+
+    return continuous.covers_request(req)
+
+
+def _run_continuous(req):
+    from . import continuous
+
+    return continuous.run_standin(req) if req.model == "convex" else continuous.run_true(req)
+
+
 SOLVERS = (
+    Solver("continuous compliance (true model, local)", "true", "local", _covers_continuous, _run_continuous, True),
+    Solver("continuous compliance (stand-in QP)", "convex", "exact", _covers_continuous, _run_continuous, True),
     Solver("true model (linear)", "true", "exact", _covers_true, _run_true),
     Solver("one-pass linear", "convex", "exact", _covers_one_pass_linear, _run_one_pass_linear),
     Solver("one-pass nonlinear", "convex", "exact", _covers_one_pass_nonlinear, _run_one_pass_nonlinear),
@@ -303,8 +323,9 @@ def dispatch(req: Request) -> SpringDesign:
         No solver covers it: every matching entry's reason is given.
     """
     reasons = []
+    knots = req.extra.get("knots") is not None
     for entry in SOLVERS:
-        if entry.model != req.model or req.method not in ("auto", entry.method):
+        if entry.model != req.model or req.method not in ("auto", entry.method) or entry.knots != knots:
             continue
         why = entry.covers(req)
         if why is not None:
@@ -314,7 +335,7 @@ def dispatch(req: Request) -> SpringDesign:
         if design is not None:
             return design
         reasons.append(f"{entry.name}: declined (its one-pass structure does not apply)")
-    if req.model == "true" and len(reasons) == 1:
+    if (req.model == "true" or knots) and len(reasons) == 1:
         raise ValueError(reasons[0].split(": ", 1)[1])
     raise ValueError(f"method={req.method!r} does not cover this problem with model={req.model!r}: "
                      + "; ".join(reasons))
