@@ -111,7 +111,7 @@ def sweeps(act, quick):
           f"(goal <= 3x)")
     tasks = [data.gait("walk_Winter", "ankle")]
     cat_ratios = np.linspace(20.0, 150.0, 10 if quick else 20)
-    kw = dict(coulomb_friction_nm=0.036, progress=False, n_jobs=1)
+    kw = dict(coulomb_friction_nm=0.036, progress=False, n_jobs=1, model="convex")  # linear against nonlinear, both eq. 9
     t_lin, sel_lin = timed(lambda: design_actuator(tasks, None, cat_ratios, **kw), 1 if quick else 3)
     t_nl, _ = timed(lambda: design_actuator(tasks, None, cat_ratios, segments=20, **kw), 1 if quick else 3)
     print(f"catalogue sweep, {len(sel_lin.candidates)} motor x ratio candidates: linear {1e3 * t_lin:.0f} ms, "
