@@ -275,6 +275,7 @@ CHECKS = {
     "hour_duration_s": lambda n, v: _number(n, v, positive=True),
     "velocity_deadband_rad_per_s": lambda n, v: _number(n, v, nonneg=True),
     "joint": _choice(("knee", "ankle")),
+    "model": _choice(("true", "convex")),  # the true model (eq. 8, limits with friction kept) or the paper's stand-in
     "body_mass_kg": lambda n, v: _number(n, v, positive=True),
     "gait_csv": _csv_path,
     "motors_file": _csv_path,
