@@ -21,7 +21,7 @@ from . import tasks as _tasks
 from ._atlas_checks import _check_limits, _check_mapping, _check_records, _check_traj, short_conflicts
 from ._checks import as_int, as_nonnegative, as_positive
 from .design import InfeasibleDesignError, Task, design_spring
-from .energy import energy_convex
+from .energy import energy_convex, energy_exact
 from .parameters import ActuatorParams
 from .trajectories import LoadTrajectory
 
@@ -31,18 +31,19 @@ __all__ = ["MAX_DRAWS", "activity_mix", "variation_study"]
 MAX_DRAWS = 10**7
 
 
-def _pair_feasibility(alpha: float, traj: LoadTrajectory, actuator: ActuatorParams, limits: dict) -> str:
-    """"ok" if compliance ``alpha`` meets ``limits`` on ``traj``, else the violated constraints (short names)."""
+def _pair_feasibility(alpha: float, traj: LoadTrajectory, actuator: ActuatorParams, limits: dict,
+                      model: str = "convex") -> str:
+    """"ok" if compliance ``alpha`` meets ``limits`` on ``traj`` (as ``model`` states them), else the violated ones."""
     try:
         design_spring(traj, actuator, min_compliance_rad_per_nm=alpha * (1 - 1e-9),
-                      max_compliance_rad_per_nm=max(alpha * (1 + 1e-9), 1e-15), **limits)
+                      max_compliance_rad_per_nm=max(alpha * (1 + 1e-9), 1e-15), model=model, **limits)
     except InfeasibleDesignError as exc:
         return short_conflicts(c for c in exc.conflicts if c not in ("min_compliance_rad_per_nm",
                                                                       "max_compliance_rad_per_nm")) or "violated"
     return "ok"
 
 
-def activity_mix(loads: dict, weights: dict, actuator: ActuatorParams, limits: dict) -> dict:
+def activity_mix(loads: dict, weights: dict, actuator: ActuatorParams, limits: dict, model: str = "true") -> dict:
     """One linear spring for a weighted mix of activities, every activity's constraints enforced.
 
     Parameters
@@ -55,6 +56,9 @@ def activity_mix(loads: dict, weights: dict, actuator: ActuatorParams, limits: d
         At the gear ratio of the design.
     limits : dict
         Constraints.
+    model : {"true", "convex"}, default "true"
+        ``"true"``: eq. 8 with every limit met with friction kept; ``"convex"``: the paper's
+        stand-in (eq. 9, limits with friction neglected).
 
     Returns
     -------
@@ -62,9 +66,10 @@ def activity_mix(loads: dict, weights: dict, actuator: ActuatorParams, limits: d
         ``design`` (the mix's :class:`~seadesign.design.SpringDesign`, or
         None with ``conflicts`` when infeasible), ``costs``: one row per
         activity with its own optimum's compliance and energy, the mix's
-        energy on it and the extra energy of the compromise [J per cycle]; ``cross``: whether each
-        single-activity optimum (rows) meets the constraints of each activity
-        (columns): "ok" or the violated limits.
+        energy on it and the extra energy of the compromise [J per cycle] (the model's energy:
+        eq. 8 or eq. 9); ``cross``: whether each single-activity optimum (rows) meets the
+        constraints of each activity (columns), as the model states them: "ok" or the violated
+        limits.
     """
     _check_mapping("loads", loads)
     if not isinstance(weights, dict):
@@ -77,14 +82,17 @@ def activity_mix(loads: dict, weights: dict, actuator: ActuatorParams, limits: d
     w = {k: as_nonnegative(f"weights[{k!r}]", weights[k]) for k in names}
     if sum(w.values()) <= 0:
         raise ValueError("weights must not all be zero")
+    if model not in ("true", "convex"):
+        raise ValueError(f"model must be 'true' or 'convex', got {model!r}")
+    energy = energy_exact if model == "true" else energy_convex
     own = {}
     for k in names:
         try:
-            own[k] = design_spring(loads[k], actuator, **limits)
+            own[k] = design_spring(loads[k], actuator, model=model, **limits)
         except InfeasibleDesignError as exc:
             own[k] = exc
     try:
-        mix = design_spring([Task(loads[k], w[k], name=k) for k in names], actuator, **limits)
+        mix = design_spring([Task(loads[k], w[k], name=k) for k in names], actuator, model=model, **limits)
         conflicts = ""
     except InfeasibleDesignError as exc:
         mix, conflicts = None, short_conflicts(exc.conflicts)
@@ -95,9 +103,10 @@ def activity_mix(loads: dict, weights: dict, actuator: ActuatorParams, limits: d
         if isinstance(o, InfeasibleDesignError):
             row.update(own_mrad_per_nm=math.nan, own_j=math.nan)
         else:
-            row.update(own_mrad_per_nm=1e3 * o.spring.compliance_rad_per_nm, own_j=o.energy_convex_j)
+            row.update(own_mrad_per_nm=1e3 * o.spring.compliance_rad_per_nm,
+                       own_j=o.energy_exact_j if model == "true" else o.energy_convex_j)
         if mix is not None:
-            e = energy_convex(loads[k], actuator, mix.spring)
+            e = energy(loads[k], actuator, mix.spring)
             row.update(mix_j=e, extra_j=e - row["own_j"])
         rows.append(row)
     cross = pd.DataFrame(index=[f"{k} only" for k in names], columns=names, dtype=object)
@@ -105,7 +114,8 @@ def activity_mix(loads: dict, weights: dict, actuator: ActuatorParams, limits: d
         for j in names:
             o = own[k]
             cross.loc[f"{k} only", j] = ("infeasible alone" if isinstance(o, InfeasibleDesignError)
-                                         else _pair_feasibility(o.spring.compliance_rad_per_nm, loads[j], actuator, limits))
+                                         else _pair_feasibility(o.spring.compliance_rad_per_nm, loads[j], actuator, limits,
+                                                                model))
     return {"design": mix, "conflicts": conflicts, "costs": pd.DataFrame(rows), "cross": cross}
 
 

@@ -189,11 +189,13 @@ def test_hour_temperature_matches_an_independent_ode_and_the_full_trace(the_atla
     assert short == pytest.approx(trace.winding_c[-1], abs=0.1)
 
 
-def test_activity_mix_is_the_brute_force_weighted_optimum():
+@pytest.mark.parametrize("model", ["convex", "true"])
+def test_activity_mix_is_the_brute_force_weighted_optimum(model):
     names = ["walk_Winter", "stairAscent_Riener", "sitToStand_Roebroeck"]
     w = {"walk_Winter": 0.6, "stairAscent_Riener": 0.3, "sitToStand_Roebroeck": 0.1}
     act = sd.ActuatorParams.table_i().replace(gear_ratio=20.0)
-    res = atlas.activity_mix({n: data.gait(n, "knee") for n in names}, w, act, atlas.paper_limits())
+    res = atlas.activity_mix({n: data.gait(n, "knee") for n in names}, w, act, atlas.paper_limits(), model=model)
+    brute = globals()["brute_true" if model == "true" else "brute"]  # eq. 8 with friction-kept limits, or eq. 9
     total = np.zeros(GRID.size)
     feasible = np.ones(GRID.size, dtype=bool)
     for n in names:
@@ -202,6 +204,8 @@ def test_activity_mix_is_the_brute_force_weighted_optimum():
         feasible &= ok["velocity"] & ok["elongation"] & ok["voltage"]
     k = np.flatnonzero(feasible)[np.argmin(total[feasible])]
     assert res["design"].compliance_rad_per_nm == pytest.approx(GRID[k], abs=STEP)
+    e_mix = sum(w[n] * brute(read(n, "knee"), 20.0, np.array([res["design"].compliance_rad_per_nm]))[0][0] for n in names)
+    assert e_mix <= total[k] + 1e-9 * abs(total[k])  # the exact design is at least as good as the grid's best
     costs = res["costs"].set_index("activity")
     assert (costs.extra_j >= -1e-9).all()  # the compromise never beats an activity's own optimum
     for n in names:  # cross-feasibility agrees with the reference's constraint check
