@@ -16,6 +16,7 @@ the ratios measured in one run are what to compare.
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import time
@@ -43,13 +44,16 @@ def tasks(joint="ankle", body_kg=70.0):
             Task(gait("stairAscent_Riener", joint, body_kg), 0.3, name="stairs")]
 
 
-def timed(fn, reps):
-    times, out = [], None
+def timed(fn, reps, cpu=False):
+    """Median and minimum wall time of ``reps`` runs [s], the last result, and (``cpu``) the median CPU time of
+    this process over the runs (both threads) [s]."""
+    times, cpus, out = [], [], None
     for _ in range(reps):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         out = fn()
         times.append(time.perf_counter() - t0)
-    return statistics.median(times), min(times), out
+        cpus.append(time.process_time() - c0)
+    return (statistics.median(times), min(times), out) + ((statistics.median(cpus),) if cpu else ())
 
 
 def main(argv=None):
@@ -67,20 +71,26 @@ def main(argv=None):
     rows = []
     for label, lim in (("every limit", None), ("peak limits only", PEAK_ONLY)):
         kw = {} if lim is None else {"limits": lim}
-        med, best, sel = timed(lambda: select_drives(T, cat, max_elongation_rad=ELONG, top=10, progress=False,
-                                                     **STAGE, **kw), a.reps)
+        load = os.getloadavg()[0]
+        med, best, sel, cpu = timed(lambda: select_drives(T, cat, max_elongation_rad=ELONG, top=10, progress=False,
+                                                          **STAGE, **kw), a.reps, cpu=True)
         c = sel.counts
         rows.append({"scenario": label, "pairs": c["pairs_searched"], "feasible": c["feasible"],
                      "pruned_filters": c["no_efficiency"] + c.get("gearbox continuous torque < RMS load torque", 0)
                      + c.get("gearbox intermittent torque < peak load torque", 0),
                      "pruned_bounds": c["pruned_by_bounds"], "infeasible_peaks": c["infeasible_peak_limits"],
-                     "median_s": med, "min_s": best, "batch_s": sel.elapsed_s["batch_search"],
-                     "verify_s": sel.elapsed_s["verification"], "verified": len(sel.ranking)})
+                     "every_sample": c["solved_on_every_sample"],
+                     "median_s": med, "min_s": best, "cpu_s": cpu, "batch_s": sel.elapsed_s["batch_search"],
+                     "verify_s": sel.elapsed_s["verification"], "verified": len(sel.ranking),
+                     "target_met": med <= 3.0, "load_avg": load})
     timing = pd.DataFrame(rows)
     print(f"catalogue load (checks and checksums): {t_load:.2f} s; {len(cat.pairs)} pairs of "
           f"{sum(cat.pairs_listed.values())} listed (the others involve a record set aside)")
-    print(f"select_drives on all pairs x {len(T)} activities (median of {a.reps}):")
+    print(f"select_drives on all pairs x {len(T)} activities (median of {a.reps}; cpu_s: CPU time of this process, "
+          f"both threads; load_avg: the machine's 1-min load average before the runs, {os.cpu_count()} CPUs):")
     print(timing.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
+    print("every_sample: pairs whose optimum on the pilot's samples broke a limit elsewhere, solved again on every "
+          "sample; verified: rows of the ranking re-designed with design_spring (the top 10 also with the true model)")
 
     # the brute-force check: one CVXPY program per pair, on the scenario where every pair reaches the peak stage
     # a random subset, half drawn from the pairs the batch path finds feasible and half from the others with a

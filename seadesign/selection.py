@@ -36,7 +36,21 @@ How all pairs are solved at once
     are pruned by bounds first: the gearbox ratings, the RMS current, and the RMS of the voltage
     and of the speed (a peak is at least the RMS, so :math:`\{\alpha: \mathrm{rms} \le B\}`
     contains the peak-feasible set). Only the peak limits of the survivors take :math:`O(n)` work,
-    in chunks of pairs on two threads.
+    in chunks of pairs on two threads, and most of it on a few samples: the samples that set the
+    ends of a pilot set of pairs' intervals (every sample) bound the intervals of all the others on
+    fewer constraints, so they contain the feasible sets (an empty one proves a pair infeasible);
+    each optimum over them is then checked on every sample, and the few pairs whose optimum breaks a
+    limit elsewhere are solved again on every sample — the answer every sample gives, at a fraction
+    of the work.
+
+Gear efficiency
+    Constant (the gearbox's rated efficiency times the output stage's) by default. With
+    ``direction_dependent=True`` every stage — pruning, the batch optimum, the ranking and the
+    true-model design — uses the direction-dependent model of
+    :meth:`~seadesign.parameters.ActuatorParams.with_gear_efficiency`: in eq. 9 its Coulomb level
+    :math:`\mu + c_l|\tau_{l,i}|/r` varies per sample, so the kinks carry two shared weight sets
+    (:math:`|\dot\tau_{l,i}|` and :math:`|\tau_{l,i}\dot\tau_{l,i}|`), each scaled per pair — still one
+    sort and prefix sums for every pair, and exactly the program ``design_spring`` solves for that actuator.
 
 Checks
     Every feasible optimum is re-evaluated (peaks at the compliance found) and refused beyond
@@ -184,8 +198,9 @@ class DriveSelection:
     ranking : pandas.DataFrame
         The top candidates re-designed one by one with :func:`~seadesign.design.design_spring` (same limits),
         with eq. 9 and eq. 8 (friction kept) energies and the limits with Coulomb friction kept; and, where
-        ``design_spring`` offers ``model="true"``, the exact eq. 8 design of each (``true_*`` columns: its
-        compliance, energy and binding limits, or the limits that friction makes infeasible).
+        ``design_spring`` offers ``model="true"``, the exact eq. 8 design of the ``top`` lowest-energy rows
+        (``true_*`` columns: its compliance, energy and binding limits, or the limits that friction makes
+        infeasible; rows beyond the ``top`` say "not designed" in ``true_binding``).
     pareto_mass, pareto_inertia : pandas.DataFrame
         The feasible pairs on the fronts of energy against actuator mass and against reflected inertia.
     counts : dict
@@ -250,14 +265,20 @@ def select_drives(tasks, catalogue=None, *, weights=None, manufacturers=None, vo
         Keep pairs whose inertia is estimated or not published (AK records, Faulhaber gearboxes
         without input inertia); their ``inertia_estimated`` column says so.
     top : int, default 10
-        Candidates re-designed with :func:`~seadesign.design.design_spring` for ``ranking``; the Pareto
-        fronts' points are re-designed too.
+        The best pair of each of the ``top`` best motors and every point of the Pareto fronts are re-designed
+        with :func:`~seadesign.design.design_spring` for ``ranking``; the ``top`` of those with the lowest
+        eq. 9 energy also get the true-model design (and the nonlinear one, with ``nonlinear_segments``).
     direction_dependent : bool, default False
-        In ``ranking``, also the exact design with the gearbox efficiency direction-dependent
-        (:meth:`~seadesign.parameters.ActuatorParams.with_gear_efficiency`), its eq. 8 energy.
+        The gearbox efficiency :math:`\eta` direction-dependent in every stage — the batch search and its
+        pruning, the ranking's re-design and the true-model design alike: :math:`\eta` when the motor drives
+        the load, :math:`1/\eta` when the load back-drives it
+        (:meth:`~seadesign.parameters.ActuatorParams.with_gear_efficiency` ``(η, True)``: eqs. 1 and 5 and
+        the limits with :math:`\bar\eta = 2\eta/(1+\eta^2)`, eq. 9 with the Coulomb level
+        :math:`c_l|\tau_l|/r` per sample, :math:`c_l = (1/\eta - \eta)/2`). Default: :math:`\eta` constant.
     nonlinear_segments : int, optional
         In ``ranking``, also the optimal nonlinear (piecewise-linear, eq. 10) series spring of that many
-        torque segments for each candidate, same limits (``energy_eq9_nonlinear_j``).
+        torque segments for each of the ``top`` lowest-energy candidates, same limits
+        (``energy_eq9_nonlinear_j``; NaN for the other rows of ``ranking``).
     progress : bool, default True
         A tqdm bar.
     n_threads : int, default 2
@@ -328,7 +349,7 @@ def select_drives(tasks, catalogue=None, *, weights=None, manufacturers=None, vo
     sub = {k: v[keep] for k, v in p.items()}
     res = solve_pairs(sub, task_list, limits=limits, max_elongation_rad=max_elongation_rad,
                       max_winding_temperature_c=max_winding_temperature_c, ambient_temperature_c=amb,
-                      n_threads=n_threads, progress=progress)
+                      direction_dependent=direction_dependent, n_threads=n_threads, progress=progress)
     t_solve = time.perf_counter()
     counts.update({k: v for k, v in res.pop("counts").items() if k != "pairs"})
     counts["pairs_searched"] = int(keep.sum())
@@ -336,7 +357,7 @@ def select_drives(tasks, catalogue=None, *, weights=None, manufacturers=None, vo
             "reflected_inertia_kg_m2", "inertia_estimated"]
     table = pd.DataFrame({c: sub[c] for c in cols})
     for k in ("feasible", "reason", "binding", "compliance_rad_per_nm", "energy_j", "rms_current_a",
-              "winding_steady_c", "peak_velocity_rad_per_s", "peak_voltage_v"):
+              "winding_steady_c", "peak_velocity_rad_per_s", "peak_voltage_v", "peak_torque_nm"):
         table[k] = res[k]
     feas = table[table["feasible"]]
     best = feas.loc[feas.groupby("motor", sort=False)["energy_j"].idxmin()].sort_values("energy_j")
@@ -344,8 +365,9 @@ def select_drives(tasks, catalogue=None, *, weights=None, manufacturers=None, vo
     pi = feas[pareto_mask(feas["energy_j"].to_numpy(), feas["reflected_inertia_kg_m2"].to_numpy())]
     pi = pi.sort_values("reflected_inertia_kg_m2")
     cand = list(dict.fromkeys(list(best.index[:top]) + list(pm.index) + list(pi.index)))
+    cand.sort(key=lambda k: table.at[k, "energy_j"])  # the first `top` get the true-model (and nonlinear) design
     ranking = _verify(cat, table, cand, task_list, limits, max_elongation_rad, dict(coulomb_friction_nm=coulomb_friction_nm,
-                      **stage), res["rms_current_limit_a"], direction_dependent, nonlinear_segments)
+                      **stage), res["rms_current_limit_a"], direction_dependent, nonlinear_segments, top)
     t_ver = time.perf_counter()
     elapsed = {"pair_arrays": t_load - t0, "batch_search": t_solve - t_load, "verification": t_ver - t_solve,
                "total": t_ver - t0}
@@ -362,8 +384,11 @@ def _tasks(tasks, weights):
 
 
 def _verify(cat, table, rows, tasks, limits, max_elongation_rad, model_kw, irms_limits, direction_dependent,
-            nonlinear_segments=None):
-    """Each candidate designed again with design_spring (same limits): compliances agree, eq. 8 and friction kept."""
+            nonlinear_segments=None, top=None):
+    """Each candidate designed again with design_spring (same limits): compliances agree, eq. 8 and friction kept.
+
+    The first ``top`` rows (all if None) also get the nonlinear and the true-model design.
+    """
     import pandas as pd
 
     import inspect
@@ -373,9 +398,10 @@ def _verify(cat, table, rows, tasks, limits, max_elongation_rad, model_kw, irms_
 
     true_model = "model" in inspect.signature(design_spring).parameters
     out = []
-    for k in rows:
+    for rank_, k in enumerate(rows):
         row = table.loc[k]
-        act = drive_actuator(cat, row["motor"], row["gearbox"], **model_kw)
+        first = top is None or rank_ < top
+        act = drive_actuator(cat, row["motor"], row["gearbox"], direction_dependent=direction_dependent, **model_kw)
         kw = drive_limits(cat, row["motor"], row["gearbox"], limits=limits, max_elongation_rad=max_elongation_rad,
                           rms_current_limit_a=float(irms_limits[k]) if math.isfinite(irms_limits[k]) else None)
         d = design_spring(tasks, act, **kw)
@@ -409,16 +435,15 @@ def _verify(cat, table, rows, tasks, limits, max_elongation_rad, model_kw, irms_
             fr["peak_velocity_friction"] <= kw.get("max_velocity_rad_per_s", math.inf) * tol
             and fr["peak_voltage_friction"] <= kw.get("max_voltage_v", math.inf) * tol
             and fr["peak_torque_friction"] <= kw.get("max_torque_nm", math.inf) * tol)
-        if direction_dependent:
-            dd = design_spring(tasks, act.with_gear_efficiency(float(row["efficiency"]), True), **kw)
-            entry["energy_eq8_direction_dependent_j"] = dd.energy_exact_j / wsum
-        if nonlinear_segments is not None:  # a nonlinear spring can only do better at the same pair and limits
+        if nonlinear_segments is not None and first:  # a nonlinear spring can only do better at the same pair and limits
             dn = design_spring(tasks, act, segments=nonlinear_segments, **kw)
             entry["energy_eq9_nonlinear_j"] = dn.energy_convex_j / wsum
-        if true_model:  # the exact eq. 8 design (friction and the gear's direction kept in the limits too)
-            act_t = act.with_gear_efficiency(float(row["efficiency"]), True) if direction_dependent else act
+        if true_model and not first:
+            entry.update(true_compliance_mrad_per_nm=math.nan, true_energy_eq8_j=math.nan,
+                         true_binding=f"not designed: beyond the top {top} by eq. 9")
+        elif true_model:  # the exact eq. 8 design (friction and the gear's direction kept in the limits too)
             try:
-                dt_ = design_spring(tasks, act_t, model="true", **kw)
+                dt_ = design_spring(tasks, act, model="true", **kw)
                 entry.update(true_compliance_mrad_per_nm=1e3 * dt_.spring.compliance_rad_per_nm,
                              true_energy_eq8_j=dt_.energy_exact_j / wsum,
                              true_binding=", ".join(dt_.active_constraints) or "none")

@@ -205,15 +205,24 @@ def test_nonlinear_and_direction_dependent_columns(cat):
     s = select_drives(TASKS, cat, progress=False, top=3, nonlinear_segments=6, direction_dependent=True,
                       max_elongation_rad=ELONG, **STAGE)
     r = s.ranking
-    assert len(r) >= 3
+    assert len(r) > 3
+    head, rest = r.head(3), r.iloc[3:]
     # a nonlinear spring is the linear one when its segments are equal: never worse (solver tolerance 1e-9)
-    assert (r["energy_eq9_nonlinear_j"] <= r["energy_eq9_j"] * (1 + 1e-9) + 1e-12).all()
+    assert (head["energy_eq9_nonlinear_j"] <= head["energy_eq9_j"] * (1 + 1e-9) + 1e-12).all()
+    # the rows beyond the top 3 were re-designed (convex) but not with the nonlinear spring or the true model
+    assert rest["energy_eq9_nonlinear_j"].isna().all()
+    assert rest["true_energy_eq8_j"].isna().all() and rest["true_binding"].str.startswith("not designed").all()
+    assert not head["true_binding"].str.startswith("not designed").any()
     w = r.iloc[0]
     act = drive_actuator(cat, w["motor"], w["gearbox"], direction_dependent=True, **STAGE)
     assert act.gear_load_coulomb_fraction == pytest.approx(0.5 * (1 / act_eta(cat, w) - act_eta(cat, w)), rel=1e-12)
     kw = drive_limits(cat, w["motor"], w["gearbox"], max_elongation_rad=ELONG)
-    assert design_spring(TASKS, act, **kw).energy_exact_j == pytest.approx(w["energy_eq8_direction_dependent_j"],
-                                                                           rel=1e-12)
+    d = design_spring(TASKS, act, **kw)
+    # the batch ranked with the direction-dependent program: its eq. 9 is design_spring's for that actuator
+    best = s.table[s.table["feasible"]].sort_values("energy_j").iloc[0]
+    assert (best["motor"], best["gearbox"]) == (w["motor"], w["gearbox"])
+    assert best["energy_j"] == pytest.approx(d.energy_convex_j / sum(t.weight for t in TASKS), rel=1e-9)
+    assert d.energy_exact_j / sum(t.weight for t in TASKS) == pytest.approx(w["energy_eq8_j"], rel=1e-12)
     with pytest.raises(ValueError, match="nonlinear_segments"):
         select_drives(TASKS, cat, progress=False, nonlinear_segments=1)
 
