@@ -203,6 +203,17 @@ class PiecewiseLinearSpring:
     :math:`\\delta_s(\\tau) = \\int_0^\\tau \\alpha(s)\\,ds`, so the spring is
     conservative and :math:`\\delta_s(0) = 0`. With every
     :math:`\\alpha_j > 0` it is invertible, as Sec. II-A.1 requires.
+
+    **Grid dependence.** The compliance jumps at every breakpoint, so the motor velocity
+    :math:`r(\\dot q_l - \\alpha(\\tau_l)\\dot\\tau_l)` jumps wherever the torque crosses one and
+    the :math:`-r\\alpha'(\\tau_l)\\dot\\tau_l^2` term of the motor acceleration is a train of
+    impulses. The package neglects that term for this spring, as the paper does; kept (the
+    acceleration as the time difference of the motor velocity, as the authors' toolbox computes
+    it), eq. 8 grows as the samples refine. Measured (``tests/test_continuous_grid.py``; Table I,
+    70 kg, 20-harmonic fit of the walking cycle, a 20-segment design): walking ankle at r = 50,
+    44.85 / 46.21 / 49.31 J on 300 / 1 000 / 3 000 samples; walking knee at r = 18.8,
+    11.94 / 13.64 / 17.44 J. A :class:`~seadesign.springs_continuous.ContinuousSpring` of 20 knots
+    on the same loads: 44.45 / 44.51 / 44.54 J and 11.25 / 11.29 / 11.30 J.
     """
 
     breakpoints_nm: np.ndarray

@@ -152,6 +152,13 @@ class ContinuousSpring:
     acceleration has no impulses: energies computed on the samples converge as the grid refines
     (unlike eq. 10's piecewise-constant spring). The model's kernels take the
     :math:`\alpha'\dot\tau_l^2` term from :meth:`compliance_slope_at`.
+
+    The samples must resolve the knots: :math:`\alpha'` still jumps at each knot, so the Euler
+    sums of eqs. 8 and 9 converge at first order in :math:`\Delta t` with a constant that grows
+    with the number of knots a fast torque swing crosses between two samples. Measured
+    (``tests/test_continuous_grid.py``, Table I, walking ankle 70 kg at r = 50): 12 knots designed on
+    300 and 3 000 samples agree within 0.5 %; a 20-knot design made on 300 samples costs 43.96 J
+    by eq. 8 there and 44.55 J on 3 000 (1.3 %; 44.45 / 44.54 J with the acceleration differenced in time).
     """
 
     knots_nm: np.ndarray
