@@ -221,6 +221,19 @@ def _efficiency(name, v):
     return x
 
 
+#: Largest ratio of the fixed output stage between a catalogue gearbox and the joint (a belt or cable stage;
+#: a larger reduction belongs in the gearbox, whose ratings the search checks).
+OUTPUT_STAGE_RATIO_MAXIMUM = 100.0
+
+
+def _stage_ratio(name, v):
+    x = _number(name, v, positive=True)
+    if x > OUTPUT_STAGE_RATIO_MAXIMUM:
+        raise ValueError(f"parameter {name} must be at most {OUTPUT_STAGE_RATIO_MAXIMUM:g} (a fixed stage behind the "
+                         f"gearbox), got {v!r}")
+    return x
+
+
 def _motor_names(name, v):
     v = _names(name, v)
     from ..motors import load_catalogue
@@ -303,6 +316,8 @@ CHECKS = {
     "max_winding_temperature_c": lambda n, v: _number(n, v),
     "motors": _motor_names,
     "gear_efficiency": _efficiency,
+    "output_stage_ratio": _stage_ratio,  # the fixed stage between a catalogue gearbox and the joint (chapter 7)
+    "output_stage_efficiency": _efficiency,
     "transmission_coulomb_nm": lambda n, v: _number(n, v, nonneg=True),
     "parallel_stiffness_max_nm_per_rad": lambda n, v: _number(n, v, positive=True),
     "parallel_stiffness_points": lambda n, v: _number(n, v, positive=True, integer=True),
