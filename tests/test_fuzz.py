@@ -2077,7 +2077,7 @@ def test_h_energy(c, traj, fn):
 # ----------------------------------------------------------------------------------------------- round 2: independent answers
 # Each case below has an expected answer computed without the code under test: an analytic optimum, a brute-force
 # grid of eq. 9 written out in tests/test_r2_reference.py, the matrix exponential of eq. 6, or a documented bound.
-from test_r2_reference import _ref_thermal, ref_energy_convex  # noqa: E402 - the second implementation
+from test_r2_reference import _ref_thermal, ref_energy_convex, ref_energy_exact  # noqa: E402 - the second implementation
 
 
 def _k_star(f, a_q, a_tau, act):
@@ -2278,10 +2278,14 @@ def test_atlas_round2_table():
     act0 = ACT.replace(coulomb_nm=0.0)
     for tr, a, lab in [(ALL_ZERO, act0, "all zero, no Coulomb"), (ALL_ZERO, ACT, "all zero"),
                        (ZERO_TORQUE, ACT, "zero torque")]:
-        classify(m, f"design_cell({lab}) saving", atlas.design_cell, tr, a, LIMITS, THERM, valid=True, raw=True,
-                 check=lambda row, tr=tr, a=a: _assert(
+        classify(m, f"design_cell({lab}, stand-in) saving", atlas.design_cell, tr, a, LIMITS, THERM, valid=True,
+                 raw=True, model="convex", check=lambda row, tr=tr, a=a: _assert(
                      close(row["rigid_j"], ref_energy_convex(tr, a, 0.0), 1e-9, 1e-12) and row["saving_pct"] == 0.0,
                      row))
+        classify(m, f"design_cell({lab}, true model) saving", atlas.design_cell, tr, a, LIMITS, THERM, valid=True,
+                 raw=True, check=lambda row, tr=tr, a=a: _assert(
+                     close(row["rigid_j"], ref_energy_exact(tr, a, 0.0), 1e-9, 1e-12) and row["saving_pct"] == 0.0
+                     and row["energy_j"] == row["energy_exact_j"], row))
         classify(m, f"nonlinear_gain({lab})", atlas.nonlinear_gain, tr, a, LIMITS, valid=True, raw=True,
                  check=lambda g: _assert(g["saving_j"] == 0.0 and g["saving_pct"] == 0.0, g))
     classify(m, "derivative_comparison(constant torque)", atlas.derivative_comparison, {("c", "knee"): CONSTANT},
