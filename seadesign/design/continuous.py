@@ -410,10 +410,17 @@ class ContinuousDesign(SpringDesign):
         better that meets the limits with friction.
     standin : ContinuousDesign or None
         For a true-model result, the stand-in design it started from.
+    start : str or None
+        For a true-model result, the start its best descent came from: ``"stand-in"`` or
+        ``"linear true"`` (every knot at the exact true-model optimum over linear springs).
+    linear_start_rad_per_nm : float or None
+        That linear compliance [rad/(N·m)] (None when no linear spring meets the limits with friction).
+    searches : int or None
+        Line searches the true-model step ran.
     """
 
     status_detail = "exact optimum of the stand-in"
-    standin = None
+    standin = start = linear_start_rad_per_nm = searches = None
 
     @cached_property
     def per_task(self) -> list:
@@ -524,6 +531,6 @@ def run_true(req) -> ContinuousDesign:
                          f"exact line searches on eq. 8 from the {info['start']} optimum", "local", elapsed,
                          req.tasks, req.actuator, None, constraint_list=req.constraints, scales=req.scales,
                          model="true")
-    d.status_detail, d.standin, d.searches = info["status"], standin, info["searches"]
+    d.status_detail, d.standin, d.searches, d.start = info["status"], standin, info["searches"], info["start"]
     d.linear_start_rad_per_nm = linear
     return d

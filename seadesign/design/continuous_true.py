@@ -42,7 +42,11 @@ __all__ = ["improve", "line_search", "STATUS_LOCAL"]
 STATUS_LOCAL = "local improvement from the stand-in"
 
 #: Largest number of line searches.
-_MAX_SEARCHES = 400
+_MAX_SEARCHES = 300
+#: Smallest relative decrease of eq. 8 that a step must bring to be taken (the stopping rule).
+_GAIN = 1e-9
+#: A round of searches that lowers eq. 8 by less than this (relative) ends the descent.
+_ROUND_GAIN = 1e-7
 #: Candidate steps per line search evaluated by the kernels (the pieces' lowest minimisers).
 _CANDIDATES = 6
 
@@ -62,15 +66,20 @@ class _Task:
         self.mu = rows.mu
 
     def state(self, c):
-        """``(q̇_m, τ_m)`` with the Coulomb sign kept [rad/s, N·m]."""
-        dq = self.k.velocity[0] + self.k.velocity[1] @ c
-        ddq = self.k.acceleration[0] + self.k.acceleration[1] @ c
-        return dq, _eq1(ddq, dq, self.tau_l, self.act, self.theta, True, self.r)
+        """``(q̇_m, τ_m)`` with the Coulomb sign kept [rad/s, N·m], at ``c`` (K,) or at the columns of ``c`` (K, m)."""
+        if np.ndim(c) == 1:
+            dq = self.k.velocity[0] + self.k.velocity[1] @ c
+            ddq = self.k.acceleration[0] + self.k.acceleration[1] @ c
+            return dq, _eq1(ddq, dq, self.tau_l, self.act, self.theta, True, self.r)
+        dq = self.k.velocity[0][:, None] + self.k.velocity[1] @ c
+        ddq = self.k.acceleration[0][:, None] + self.k.acceleration[1] @ c
+        return dq, _eq1(ddq, dq, self.tau_l[:, None], self.act, self.theta, True, self.r)
 
-    def energy(self, c) -> float:
-        """Eq. 8, weighted [J], by the kernels."""
+    def energy(self, c):
+        """Eq. 8, weighted [J], by the kernels (one per column of a 2-D ``c``)."""
         dq, tau = self.state(c)
-        return self.W * float(np.sum(_power(tau, dq, self.km2)))
+        e = self.W * np.sum(_power(tau, dq, self.km2), axis=0)
+        return float(e) if np.ndim(c) == 1 else e
 
     def gradient(self, c):
         """Eq. 8's gradient in ``c`` and the Hessian of its quadratic piece (Coulomb sign held)."""
@@ -82,18 +91,19 @@ class _Task:
         H = self.W * (2.0 * (M.T @ M) / self.km2 + MV + MV.T)
         return g, H
 
-    def channel(self, con, c):
+    def channel(self, con, c, state=None):
         """The quantity a per-sample limit bounds (friction kept), its rows in ``c`` and its Coulomb coefficient."""
-        dq, tau = self.state(c)
+        dq, tau = self.state(c) if state is None else state
+        mu = self.mu if np.ndim(dq) == 1 else self.mu[:, None]
         if isinstance(con, VelocityLimit):
             return dq, self.k.velocity[1], 0.0
         if isinstance(con, TorqueLimit):
-            return tau, self.k.torque[1], self.mu
+            return tau, self.k.torque[1], mu
         if isinstance(con, CurrentLimit):
-            return tau / self.kt, self.k.torque[1] / self.kt, self.mu / self.kt
+            return tau / self.kt, self.k.torque[1] / self.kt, mu / self.kt
         if isinstance(con, VoltageLimit):
             return (_eq5(tau, dq, self.kt, self.rm), _eq5(self.k.torque[1], self.k.velocity[1], self.kt, self.rm),
-                    self.mu * self.rm / self.kt)
+                    mu * self.rm / self.kt)
         raise TypeError(type(con).__name__)
 
 
@@ -113,7 +123,7 @@ def _signs(t, p, q):
     return s_now, s1, np.where(np.isfinite(tk) & (tk > 0), tk, np.inf), np.sign(q)
 
 
-def _t_max(ts, constraints, c, d, lower, upper):
+def _t_max(ts, constraints, c, d, lower, upper, states):
     """The first step along ``d`` at which a limit with friction, the elongation or a bound breaks."""
     tmax = math.inf
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -127,9 +137,9 @@ def _t_max(ts, constraints, c, d, lower, upper):
             tmax = min(tmax, float(np.min(_exit(e @ c, e @ d, con.bound * (1 + FEASIBILITY_RTOL)))))
             continue
         B = con.bound * (1 + FEASIBILITY_RTOL)
-        for t in ts:
-            y, rows, kappa = t.channel(con, c)
-            p, q = t.k.velocity[0] + t.k.velocity[1] @ c, t.k.velocity[1] @ d
+        for t, st in zip(ts, states):
+            y, rows, kappa = t.channel(con, c, st)
+            p, q = st[0], t.k.velocity[1] @ d
             s_now, s1, tk, s2 = _signs(t, p, q)
             b = rows @ d
             y1 = y + kappa * (s1 - s_now)  # just after the start
@@ -142,7 +152,7 @@ def _t_max(ts, constraints, c, d, lower, upper):
     return tmax
 
 
-def line_search(ts, constraints, c, d, lower, upper, e0):
+def line_search(ts, constraints, c, d, lower, upper, e0, states=None):
     """The best step along ``d`` on ``[0, t_max)``: ``(t, energy)``, or None if no step lowers eq. 8 below ``e0``.
 
     Parameters
@@ -157,14 +167,16 @@ def line_search(ts, constraints, c, d, lower, upper, e0):
         Bounds on every knot value [rad/(N·m)].
     e0 : float
         Eq. 8 at ``c`` [J].
+    states : list, optional
+        Each task's ``(q̇_m, τ_m)`` at ``c`` (computed if not given).
     """
-    tmax = _t_max(ts, constraints, c, d, lower, upper)
+    states = [t.state(c) for t in ts] if states is None else states
+    tmax = _t_max(ts, constraints, c, d, lower, upper, states)
     if not tmax > 0:
         return None
     pos, c1d, c0d, C2, C1, C0 = [], [], [], 0.0, 0.0, 0.0
-    for t in ts:
-        p, q = t.k.velocity[0] + t.k.velocity[1] @ c, t.k.velocity[1] @ d
-        dq, tau = t.state(c)
+    for t, (dq, tau) in zip(ts, states):
+        p, q = dq, t.k.velocity[1] @ d
         s_now, s1, tk, s2 = _signs(t, p, q)
         A = tau - t.mu * s_now  # friction-free torque at c
         Bt = t.k.torque[1] @ d
@@ -196,72 +208,90 @@ def line_search(ts, constraints, c, d, lower, upper, e0):
     val = C2 * tt * tt + b1 * tt + b0
     ok = width > 0
     cand = tt[ok][np.argsort(val[ok])[:_CANDIDATES]]
-    best = None
-    for s in cand:
-        x = c + s * d
-        e = sum(t.energy(x) for t in ts)  # decided by the kernels
-        if e < e0 - 1e-12 * abs(e0) and (best is None or e < best[1]) and _meets(ts, constraints, x, lower, upper):
-            best = (float(s), e)
-    return best
+    if cand.size == 0:
+        return None
+    X = c[:, None] + d[:, None] * cand[None, :]
+    e = sum(t.energy(X) for t in ts)  # decided by the kernels, all candidates at once
+    good = (e < e0 - _GAIN * abs(e0)) & _meets(ts, constraints, X, lower, upper)
+    if not np.any(good):
+        return None
+    i = int(np.argmin(np.where(good, e, np.inf)))
+    return float(cand[i]), float(e[i])
 
 
-def _meets(ts, constraints, c, lower, upper) -> bool:
-    """Every limit with friction kept (the kernels), the elongation and the bounds, to ``FEASIBILITY_RTOL``."""
-    if np.any(c < lower * (1 - FEASIBILITY_RTOL) - 1e-300) or (upper is not None and np.any(c > upper * (1 + FEASIBILITY_RTOL))):
-        return False
+def _meets(ts, constraints, c, lower, upper):
+    """Every limit with friction kept (the kernels), the elongation and the bounds, to ``FEASIBILITY_RTOL``.
+
+    A bool for ``c`` (K,), one per column for ``c`` (K, m).
+    """
+    ok = np.all(c >= lower * (1 - FEASIBILITY_RTOL) - 1e-300, axis=0)
+    if upper is not None:
+        ok &= np.all(c <= upper * (1 + FEASIBILITY_RTOL), axis=0)
+    states = [t.state(c) for t in ts] if any(not isinstance(x, ElongationLimit) for x in constraints) else None
     for con in constraints:
         B = con.bound * (1 + FEASIBILITY_RTOL)
         if isinstance(con, ElongationLimit):
-            if np.max(np.abs(np.vstack([t.k.elongation_rows for t in ts]) @ c)) > B:
-                return False
+            ok &= np.max(np.abs(np.vstack([t.k.elongation_rows for t in ts]) @ c), axis=0) <= B
             continue
-        for t in ts:
-            if np.max(np.abs(t.channel(con, c)[0])) > B:
-                return False
-    return True
+        for t, st in zip(ts, states):
+            ok &= np.max(np.abs(t.channel(con, c, st)[0]), axis=0) <= B
+    return bool(ok) if np.ndim(c) == 1 else ok
+
+
+def _smooth_directions(ts, c, lower):
+    """The Newton step of the local quadratic piece (when it is convex) and the negative gradient, on the free knots."""
+    K = c.size
+    gh = [t.gradient(c) for t in ts]
+    g, H = sum(x[0] for x in gh), sum(x[1] for x in gh)
+    free = (c > lower * (1 + 1e-12) + 1e-300) | (g < 0)
+    dirs = []
+    if np.any(free):
+        Hf = H[np.ix_(free, free)]
+        w = np.linalg.eigvalsh(Hf)
+        if w[0] > 1e-12 * max(w[-1], 1e-300):
+            d = np.zeros(K)
+            d[free] = -np.linalg.solve(Hf, g[free])
+            dirs.append(d)
+        d = np.where(free, -g, 0.0)
+        if np.any(d):
+            dirs.append(d * (np.max(np.abs(c)) + 1e-12) / np.max(np.abs(d)))
+    return dirs
 
 
 def _descend(ts, constraints, c, lower, upper):
-    """Exact line searches from ``c`` until no direction lowers eq. 8: ``(c, energy, searches)``."""
+    """Exact line searches from ``c``: ``(c, energy, searches)``.
+
+    Rounds of: the Newton and gradient directions while they improve, then one sweep over every knot
+    alone, both ways. It stops when a round lowers eq. 8 by less than ``_ROUND_GAIN`` (relative), or
+    after ``_MAX_SEARCHES`` line searches.
+    """
     K = c.size
     e = sum(t.energy(c) for t in ts)
     searches = 0
+
+    def search(d):
+        nonlocal c, e, searches
+        searches += 1
+        step = line_search(ts, constraints, c, d, lower, upper, e, [t.state(c) for t in ts])
+        if step is None:
+            return False
+        c = np.maximum(c + step[0] * d, lower)
+        e = sum(t.energy(c) for t in ts)
+        return True
+
     while searches < _MAX_SEARCHES:
-        g = sum(t.gradient(c)[0] for t in ts)
-        H = sum(t.gradient(c)[1] for t in ts)
-        dirs = []
-        free = (c > lower * (1 + 1e-12) + 1e-300) | (g < 0)
-        if np.any(free):
-            Hf = H[np.ix_(free, free)]
-            try:
-                w = np.linalg.eigvalsh(Hf)
-                if w[0] > 1e-12 * max(w[-1], 1e-300):
-                    d = np.zeros(K)
-                    d[free] = -np.linalg.solve(Hf, g[free])
-                    dirs.append(d)
-            except np.linalg.LinAlgError:
-                pass
-            d = np.where(free, -g, 0.0)
-            if np.any(d):
-                dirs.append(d * (np.max(np.abs(c)) + 1e-12) / np.max(np.abs(d)))
-        size = np.maximum(np.abs(c), np.max(np.abs(c)) * 1e-3 + 1e-12)
+        e_round = e
+        improved = True
+        while improved and searches < _MAX_SEARCHES:
+            improved = any(search(d) for d in _smooth_directions(ts, c, lower))
         for k in range(K):
+            size = max(abs(float(c[k])), float(np.max(np.abs(c))) * 1e-3 + 1e-12)
             for sgn in (1.0, -1.0):
                 d = np.zeros(K)
-                d[k] = sgn * size[k]
-                dirs.append(d)
-        moved = False
-        for d in dirs:
-            searches += 1
-            step = line_search(ts, constraints, c, d, lower, upper, e)
-            if step is not None:
-                c = np.maximum(c + step[0] * d, lower)
-                e = sum(t.energy(c) for t in ts)
-                moved = True
-                break
-            if searches >= _MAX_SEARCHES:
-                break
-        if not moved:
+                d[k] = sgn * size
+                if searches < _MAX_SEARCHES and search(d):
+                    break
+        if not e < e_round - _ROUND_GAIN * abs(e_round):
             break
     return c, e, searches
 
