@@ -2077,7 +2077,7 @@ def test_h_energy(c, traj, fn):
 # ----------------------------------------------------------------------------------------------- round 2: independent answers
 # Each case below has an expected answer computed without the code under test: an analytic optimum, a brute-force
 # grid of eq. 9 written out in tests/test_r2_reference.py, the matrix exponential of eq. 6, or a documented bound.
-from test_r2_reference import _ref_thermal, ref_energy_convex, ref_energy_exact  # noqa: E402 - the second implementation
+from test_r2_reference import _ref_thermal, ref_energy_convex  # noqa: E402 - the second implementation
 
 
 def _k_star(f, a_q, a_tau, act):
@@ -2273,6 +2273,18 @@ def test_motors_round2_table(tmp_path):
         close(t.c_wa_j_per_k, 11.5 / 3.96, 1e-12) and close(t.c_ha_j_per_k, 251.0 / 5.7, 1e-12), t))
 
 
+def _ref_rigid_eq8(tr, act):
+    """Eq. 8 of the rigid actuator (α = 0), with sign(q̇_m) = 0 inside the package's documented standstill band
+    |q̇_m| <= 1e-9·r·max|q̇_l| (a sinusoid's turning points are round-off, not motion)."""
+    r = act.gear_ratio
+    dq, ddq = r * tr.velocity_rad_per_s, r * tr.acceleration_rad_per_s2
+    sign = np.where(np.abs(dq) <= 1e-9 * r * float(np.max(np.abs(tr.velocity_rad_per_s))), 0.0, np.sign(dq))
+    mu = act.coulomb_nm + act.gear_load_coulomb_fraction * np.abs(tr.torque_nm) / r
+    tau = act.inertia_kg_m2 * ddq + act.viscous_nm_s_per_rad * dq + mu * sign - tr.torque_nm / (r * act.gear_efficiency)
+    km2 = act.torque_constant_nm_per_a ** 2 / act.resistance_ohm
+    return tr.dt_s * float(np.sum(tau * tau / km2 + tau * dq))
+
+
 def test_atlas_round2_table():
     m = "atlas"
     act0 = ACT.replace(coulomb_nm=0.0)
@@ -2284,7 +2296,7 @@ def test_atlas_round2_table():
                      row))
         classify(m, f"design_cell({lab}, true model) saving", atlas.design_cell, tr, a, LIMITS, THERM, valid=True,
                  raw=True, check=lambda row, tr=tr, a=a: _assert(
-                     close(row["rigid_j"], ref_energy_exact(tr, a, 0.0), 1e-9, 1e-12) and row["saving_pct"] == 0.0
+                     close(row["rigid_j"], _ref_rigid_eq8(tr, a), 1e-9, 1e-12) and row["saving_pct"] == 0.0
                      and row["energy_j"] == row["energy_exact_j"], row))
         classify(m, f"nonlinear_gain({lab})", atlas.nonlinear_gain, tr, a, LIMITS, valid=True, raw=True,
                  check=lambda g: _assert(g["saving_j"] == 0.0 and g["saving_pct"] == 0.0, g))
@@ -2296,7 +2308,7 @@ def test_atlas_round2_table():
     grid = np.linspace(0.0, 0.03, 3001)
     e = np.array([ref_energy_convex(SIN1, ACT, a) for a in grid])
     classify(m, "design_cell(sin1) unconstrained vs grid", atlas.design_cell, SIN1, ACT, LIMITS, THERM, valid=True,
-             raw=True, check=lambda row: _assert(
+             raw=True, model="convex", check=lambda row: _assert(
                  ref_energy_convex(SIN1, ACT, row["unconstrained_mrad_per_nm"] * 1e-3) <= e.min() + 1e-12
                  and abs(row["unconstrained_mrad_per_nm"] * 1e-3 - grid[e.argmin()]) <= grid[1], row))
     for lim in [None, [1, 2], "paper"]:
