@@ -74,7 +74,7 @@ from .design.report import FEASIBILITY_RTOL
 from .pairs import PAIR_LIMITS, pair_arrays, solve_pairs
 
 __all__ = ["select_drives", "DriveSelection", "pair_arrays", "solve_pairs", "pareto_mask", "PAIR_LIMITS",
-           "drive_actuator", "drive_limits"]
+           "drive_actuator", "drive_limits", "winding_after_duration", "THERMAL_BASES"]
 
 
 
@@ -181,6 +181,76 @@ def drive_limits(catalogue, motor_key: str, gearbox_key: str, *, limits=PAIR_LIM
     return kw
 
 
+#: What a temperature after a duration of :func:`winding_after_duration` rests on (the ``basis`` it returns).
+THERMAL_BASES = {
+    "published": "eq. 6 with the published thermal time constants of {file}",
+    "bound": "at most the steady temperature (eq. 6, Rth1 + Rth2): no thermal capacitance published",
+    "none": "no thermal data published (neither Rth1 nor Rth2)",
+}
+
+
+def winding_after_duration(motor, actuator, rms_current_a: float, duration_s: float, *,
+                           ambient_temperature_c: float = 25.0, sourced=None) -> tuple:
+    r"""The winding temperature after ``duration_s`` at a constant RMS current, and what it rests on.
+
+    Parameters
+    ----------
+    motor : CatalogueMotor
+        The catalogue record (its thermal resistances; :mod:`seadesign.catalogue`).
+    actuator : ActuatorParams
+        Its ``resistance_ohm`` is the winding's model resistance at ambient [Ω].
+    rms_current_a : float
+        RMS winding current [A].
+    duration_s : float
+        Duration from ambient [s].
+    ambient_temperature_c : float, default 25
+        [°C].
+    sourced : dict, optional
+        Hand-sourced records (``name -> Motor``, :func:`seadesign.motors.load_catalogue`): one of the same
+        manufacturer and part number with published thermal time constants gives the capacitances.
+
+    Returns
+    -------
+    tuple
+        ``(temperature [°C], basis)``, the basis one of :data:`THERMAL_BASES` in words: with a sourced
+        record, eq. 6 integrated over ``duration_s`` on its thermal network
+        (:func:`seadesign.actuator.hour_winding_temperature_c`); without capacitances, the steady
+        temperature of eq. 6 as an **upper bound** (flagged so in the basis); NaN without thermal resistances;
+        ``inf`` past thermal runaway (no steady state).
+
+    Notes
+    -----
+    MGDB publishes Rth1 and Rth2 but no thermal capacitances, and no time constants. From ambient, eq. 6
+    at a constant current is :math:`\dot x = Ax + b` with :math:`A` Metzler (non-negative off-diagonal:
+    heat flows from the hotter node) and :math:`b \ge 0`, so :math:`\dot x(t) = e^{At}b \ge 0`
+    (:math:`e^{At}` is non-negative for a Metzler :math:`A`): the rise is monotone, and below the steady
+    state :math:`-A^{-1}b` at every time, whatever the capacitances are. The bound is reached after a few
+    motor time constants (maxon's are 265–1180 s for the records of ``data/motors/``).
+    """
+    from .actuator import hour_winding_temperature_c
+
+    rms_current_a = float(rms_current_a)
+    if not (math.isfinite(rms_current_a) and rms_current_a >= 0):
+        raise ValueError(f"rms_current_a must be a non-negative current [A], got {rms_current_a!r}")
+    if not (isinstance(duration_s, (int, float)) and math.isfinite(duration_s) and duration_s > 0):
+        raise ValueError(f"duration_s must be a positive duration [s], got {duration_s!r}")
+    maker = motor.manufacturer.split()[0].lower()
+    for name, rec in (sourced or {}).items():
+        if (rec.part_number == motor.part_id and (rec.manufacturer or "").split()[0].lower() == maker
+                and rec.thermal_time_constant_winding_s is not None and rec.thermal_time_constant_motor_s is not None):
+            t = hour_winding_temperature_c(rec, actuator, rms_current_a, duration_s, ambient_temperature_c)
+            return t, THERMAL_BASES["published"].format(file=f"data/motors/{name}.yaml")
+    rth = motor.thermal_resistance_k_per_w
+    if not math.isfinite(rth):
+        return math.nan, THERMAL_BASES["none"]
+    from .pairs import COPPER_COEFFICIENT_PER_K as alpha
+
+    g = rms_current_a ** 2 * actuator.resistance_ohm * rth
+    if g * alpha >= 1:
+        return math.inf, "thermal runaway: eq. 6 has no steady state at this current"
+    return ambient_temperature_c + g / (1 - alpha * g), THERMAL_BASES["bound"]
+
+
 @dataclass(frozen=True)
 class DriveSelection:
     """The result of :func:`select_drives`.
@@ -200,7 +270,8 @@ class DriveSelection:
         with eq. 9 and eq. 8 (friction kept) energies and the limits with Coulomb friction kept; and, where
         ``design_spring`` offers ``model="true"``, the exact eq. 8 design of the ``top`` lowest-energy rows
         (``true_*`` columns: its compliance, energy and binding limits, or the limits that friction makes
-        infeasible; rows beyond the ``top`` say "not designed" in ``true_binding``).
+        infeasible; rows beyond the ``top`` say "not designed" in ``true_binding``). With ``thermal_duration_s``,
+        ``rms_current_friction_a``, ``winding_after_c`` and ``winding_after_basis`` (:func:`winding_after_duration`).
     pareto_mass, pareto_inertia : pandas.DataFrame
         The feasible pairs on the fronts of energy against actuator mass and against reflected inertia.
     counts : dict
@@ -230,7 +301,8 @@ def select_drives(tasks, catalogue=None, *, weights=None, manufacturers=None, vo
                   output_efficiency: float = 1.0, limits=PAIR_LIMITS,
                   max_elongation_rad=None, max_winding_temperature_c=None, ambient_temperature_c: float = 25.0,
                   allow_estimated_inertia: bool = True, top: int = 10, direction_dependent: bool = False,
-                  nonlinear_segments: int | None = None, progress: bool = True, n_threads: int = 2) -> DriveSelection:
+                  nonlinear_segments: int | None = None, thermal_duration_s: float | None = None, thermal_motors=None,
+                  progress: bool = True, n_threads: int = 2) -> DriveSelection:
     r"""Co-select motor, gearbox and linear series spring over every compatible pair of the catalogues.
 
     Parameters
@@ -279,6 +351,13 @@ def select_drives(tasks, catalogue=None, *, weights=None, manufacturers=None, vo
         In ``ranking``, also the optimal nonlinear (piecewise-linear, eq. 10) series spring of that many
         torque segments for each of the ``top`` lowest-energy candidates, same limits
         (``energy_eq9_nonlinear_j``; NaN for the other rows of ``ranking``).
+    thermal_duration_s : float, optional
+        In ``ranking``, also the winding temperature after this long from ambient at the RMS current of the
+        mix with Coulomb friction kept (``rms_current_friction_a``): ``winding_after_c`` and what it rests on,
+        ``winding_after_basis`` (:func:`winding_after_duration`: published time constants, or the steady
+        temperature as an upper bound where MGDB gives no capacitances) [s].
+    thermal_motors : dict, optional
+        Hand-sourced records for ``thermal_duration_s`` (default :func:`seadesign.motors.load_catalogue`).
     progress : bool, default True
         A tqdm bar.
     n_threads : int, default 2
@@ -307,6 +386,12 @@ def select_drives(tasks, catalogue=None, *, weights=None, manufacturers=None, vo
     top = as_int("top", top, minimum=0)
     if nonlinear_segments is not None:
         nonlinear_segments = as_int("nonlinear_segments", nonlinear_segments, minimum=2)
+    thermal = None
+    if thermal_duration_s is not None:
+        from .motors import load_catalogue as load_sourced
+
+        thermal = (as_positive("thermal_duration_s", thermal_duration_s),
+                   load_sourced() if thermal_motors is None else dict(thermal_motors))
     progress = as_bool("progress", progress)
     direction_dependent = as_bool("direction_dependent", direction_dependent)
     as_nonnegative("coulomb_friction_nm", coulomb_friction_nm)
@@ -367,7 +452,8 @@ def select_drives(tasks, catalogue=None, *, weights=None, manufacturers=None, vo
     cand = list(dict.fromkeys(list(best.index[:top]) + list(pm.index) + list(pi.index)))
     cand.sort(key=lambda k: table.at[k, "energy_j"])  # the first `top` get the true-model (and nonlinear) design
     ranking = _verify(cat, table, cand, task_list, limits, max_elongation_rad, dict(coulomb_friction_nm=coulomb_friction_nm,
-                      **stage), res["rms_current_limit_a"], direction_dependent, nonlinear_segments, top)
+                      **stage), res["rms_current_limit_a"], direction_dependent, nonlinear_segments, top,
+                      thermal=None if thermal is None else (*thermal, amb))
     t_ver = time.perf_counter()
     elapsed = {"pair_arrays": t_load - t0, "batch_search": t_solve - t_load, "verification": t_ver - t_solve,
                "total": t_ver - t0}
@@ -384,7 +470,7 @@ def _tasks(tasks, weights):
 
 
 def _verify(cat, table, rows, tasks, limits, max_elongation_rad, model_kw, irms_limits, direction_dependent,
-            nonlinear_segments=None, top=None):
+            nonlinear_segments=None, top=None, thermal=None):
     """Each candidate designed again with design_spring (same limits): compliances agree, eq. 8 and friction kept.
 
     The first ``top`` rows (all if None) also get the nonlinear and the true-model design.
@@ -413,6 +499,7 @@ def _verify(cat, table, rows, tasks, limits, max_elongation_rad, model_kw, irms_
             raise RuntimeError(f"select_drives: batch eq. 9 {row['energy_j']!r} J of {row['motor']} + {row['gearbox']} "
                                f"differs from design_spring's {d.energy_convex_j / wsum!r} J by {de9:.2e}")
         fr = {"peak_velocity_friction": 0.0, "peak_torque_friction": 0.0, "peak_voltage_friction": 0.0}
+        heat, span = 0.0, 0.0  # time-weighted mean square current of the mix, friction kept
         for t in tasks:
             tr = t.trajectory
             v = motor_velocity_rad_per_s(tr, act, d.spring)
@@ -422,6 +509,8 @@ def _verify(cat, table, rows, tasks, limits, max_elongation_rad, model_kw, irms_
             fr["peak_velocity_friction"] = max(fr["peak_velocity_friction"], float(np.abs(v).max()))
             fr["peak_torque_friction"] = max(fr["peak_torque_friction"], float(np.abs(tq).max()))
             fr["peak_voltage_friction"] = max(fr["peak_voltage_friction"], float(np.abs(u).max()))
+            heat += t.weight * tr.duration_s * float(np.mean(i * i))
+            span += t.weight * tr.duration_s
         entry = {"motor": row["motor"], "gearbox": row["gearbox"], "gear_ratio": row["gear_ratio"],
                  "mass_kg": row["mass_kg"], "reflected_inertia_kg_m2": row["reflected_inertia_kg_m2"],
                  "compliance_mrad_per_nm": 1e3 * c, "compliance_gap": gap, "energy_eq9_j": d.energy_convex_j / wsum,
@@ -453,6 +542,12 @@ def _verify(cat, table, rows, tasks, limits, max_elongation_rad, model_kw, irms_
             except SolverError as exc:  # the true-model solver refused its own answer: shown, not hidden
                 entry.update(true_compliance_mrad_per_nm=math.nan, true_energy_eq8_j=math.nan,
                              true_binding=f"true-model solver error: {str(exc)[:120]}")
+        if thermal is not None:
+            duration, sourced, amb = thermal
+            entry["rms_current_friction_a"] = math.sqrt(heat / span)
+            entry["winding_after_c"], entry["winding_after_basis"] = winding_after_duration(
+                cat.motors[row["motor"]], act, entry["rms_current_friction_a"], duration, ambient_temperature_c=amb,
+                sourced=sourced)
         out.append(entry)
     rank = pd.DataFrame(out)
     return rank.sort_values("energy_eq9_j").reset_index(drop=True) if not rank.empty else rank

@@ -272,3 +272,88 @@ def test_a_users_own_records_are_searched(tmp_path):
     t = s.table.set_index(["motor", "gearbox"])
     mine, theirs = t.loc[("CU_MINE", "CU_GB_R26")], t.loc[("MM_634043", "MM_223087")]
     assert mine["feasible"] and mine["energy_j"] == pytest.approx(theirs["energy_j"], rel=1e-12)
+
+
+def _two_node_rise(i, r0, rwh, rha, cw, ch, duration, alpha=0.00393):
+    """Eq. 6 written out (winding and housing nodes, copper resistance r0 (1 + α ΔT_w)), integrated by scipy."""
+    from scipy.integrate import solve_ivp
+
+    def f(_, x):
+        tw, th = x
+        q = i * i * r0 * (1 + alpha * tw)
+        return [(q - (tw - th) / rwh) / cw, ((tw - th) / rwh - th / rha) / ch]
+
+    return solve_ivp(f, (0.0, duration), [0.0, 0.0], method="LSODA", rtol=1e-10, atol=1e-12).y[0, -1]
+
+
+def test_winding_after_a_duration_from_published_time_constants(cat):
+    from seadesign.motors import load_catalogue as load_sourced
+    from seadesign.selection import winding_after_duration
+
+    sourced = load_sourced()
+    m = cat.motors["MM_323218"]  # maxon EC-4pole 22, 24 V: time constants on its catalogue page (data/motors/)
+    gb = next(g for k, g in cat.pairs if k == "MM_323218")
+    act = drive_actuator(cat, "MM_323218", gb)
+    t, basis = winding_after_duration(m, act, 2.0, 600.0, ambient_temperature_c=25.0, sourced=sourced)
+    assert basis.startswith("eq. 6 with the published thermal time constants of data/motors/maxon_ec4pole22_90w_24v")
+    rec = sourced["maxon_ec4pole22_90w_24v"]
+    rwh, rha = rec.thermal_resistance_winding_housing_k_per_w, rec.thermal_resistance_housing_ambient_k_per_w
+    ref = _two_node_rise(2.0, act.resistance_ohm, rwh, rha, rec.thermal_time_constant_winding_s / rwh,
+                         rec.thermal_time_constant_motor_s / rha, 600.0)
+    assert t == pytest.approx(25.0 + ref, rel=1e-6)
+
+
+def test_winding_after_a_duration_without_capacitances_is_the_steady_bound(cat):
+    from seadesign.selection import winding_after_duration
+
+    key, gb = next((k, g) for k, g in cat.pairs if cat.motors[k].thermal_convention == "two_resistances"
+                   and math.isfinite(cat.gearboxes[g].efficiency))
+    m = cat.motors[key]
+    act = drive_actuator(cat, key, gb)
+    i = 0.5 * m.continuous_current_a
+    t, basis = winding_after_duration(m, act, i, 3600.0, sourced={})
+    assert basis.startswith("at most the steady temperature")
+    g = i * i * act.resistance_ohm * (m.rth_winding_housing_k_per_w + m.rth_housing_ambient_k_per_w)
+    assert t == pytest.approx(25.0 + g / (1 - 0.00393 * g), rel=1e-12)
+    # a bound whatever the capacitances: the rise integrated with a spread of them never passes it
+    rwh, rha = m.rth_winding_housing_k_per_w, m.rth_housing_ambient_k_per_w
+    for cw, ch in ((1.0, 10.0), (10.0, 1000.0), (100.0, 10.0), (0.1, 0.1)):
+        for duration in (10.0, 600.0, 36000.0):
+            assert 25.0 + _two_node_rise(i, act.resistance_ohm, rwh, rha, cw, ch, duration) <= t * (1 + 1e-9)
+    # no thermal data: said, not a silent NaN; runaway: inf, said
+    none_key, gb_n = next((k, g) for k, g in cat.pairs if cat.motors[k].thermal_convention == "none"
+                          and math.isfinite(cat.gearboxes[g].efficiency))
+    act_n = drive_actuator(cat, none_key, gb_n)
+    t_n, basis_n = winding_after_duration(cat.motors[none_key], act_n, 1.0, 60.0, sourced={})
+    assert math.isnan(t_n) and basis_n.startswith("no thermal data")
+    t_r, basis_r = winding_after_duration(m, act, 1e3 * i + 1e3, 60.0, sourced={})
+    assert t_r == math.inf and "runaway" in basis_r
+    with pytest.raises(ValueError, match="duration_s"):
+        winding_after_duration(m, act, i, 0.0)
+    with pytest.raises(ValueError, match="rms_current_a"):
+        winding_after_duration(m, act, -1.0, 60.0)
+
+
+def test_ranking_reports_the_winding_after_a_duration(cat):
+    from seadesign.selection import THERMAL_BASES
+
+    s = select_drives(TASKS, cat, progress=False, top=2, max_elongation_rad=ELONG, thermal_duration_s=3600.0,
+                      thermal_motors={}, **STAGE)
+    r = s.ranking
+    assert (r["winding_after_basis"] != "").all() and r["winding_after_c"].notna().sum() > 0
+    bound = r["winding_after_basis"] == THERMAL_BASES["bound"]
+    assert bound.any()
+    # the bound is eq. 6's steady temperature at the friction-kept RMS current of the mix (time-weighted)
+    from seadesign.model import motor_current_a
+
+    for _, w in r[bound].head(3).iterrows():
+        m = cat.motors[w["motor"]]
+        act = drive_actuator(cat, w["motor"], w["gearbox"], **STAGE)
+        ms = [(t.weight * t.trajectory.duration_s, np.mean(motor_current_a(t.trajectory, act, 1e-3 * w[
+            "compliance_mrad_per_nm"], friction=True) ** 2)) for t in TASKS]
+        rms = math.sqrt(sum(a * b for a, b in ms) / sum(a for a, _ in ms))
+        assert w["rms_current_friction_a"] == pytest.approx(rms, rel=1e-9)
+        g = rms ** 2 * m.model_resistance_ohm * (m.rth_winding_housing_k_per_w + m.rth_housing_ambient_k_per_w)
+        assert w["winding_after_c"] == pytest.approx(25.0 + g / (1 - 0.00393 * g), rel=1e-9)
+    with pytest.raises(ValueError, match="thermal_duration_s"):
+        select_drives(TASKS, cat, progress=False, top=0, thermal_duration_s=-1.0)
