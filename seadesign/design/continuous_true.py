@@ -39,6 +39,7 @@ from .report import FEASIBILITY_RTOL
 
 __all__ = ["improve", "line_search", "STATUS_LOCAL"]
 
+#: The status of every true-model result of this module: no certificate, no bound on the gap to the global optimum.
 STATUS_LOCAL = "local improvement from the stand-in"
 
 #: Largest number of line searches.
