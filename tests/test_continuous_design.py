@@ -299,3 +299,26 @@ def test_sinusoid_rests_the_motor_and_several_tasks():
     assert both.objective_value == pytest.approx(0.7 * float(ref[0][0][0]) + 0.3 * float(ref[1][0][0]), rel=1e-9)
     peak = max(float(r[2]["max_elongation_rad"][0]) for r in ref)
     assert peak <= bound * (1 + FEASIBILITY_RTOL) and peak >= bound * (1 - 1e-6)  # binding
+
+
+def test_certified_kkt_path_agrees_with_clarabel(monkeypatch):
+    """The fast path (Huber-Newton, then the KKT conditions verified) against Clarabel on the whole QP, random cases.
+
+    Not vacuous: most cases take the fast path; a case whose limits bind goes to Clarabel.
+    """
+    import seadesign.design.continuous as cont
+
+    taken, rng = [], np.random.default_rng(7)
+    for k in range(12):
+        traj = spring_like(np.random.default_rng(int(rng.integers(2**31))), n=150)
+        act = _actuator((1.0, 0.9, 0.7)[k % 3], (0.0, 0.036, 0.2)[k % 3], (10.0, 50.0)[k % 2])
+        knots = np.linspace(traj.torque_nm.min(), traj.torque_nm.max(), 3 + k % 6)
+        d = design_spring(traj, act, knots=knots)
+        taken.append(d.solver.startswith("KKT"))
+        with monkeypatch.context() as mp:
+            mp.setattr(cont, "_kkt_optimum", lambda *a, **kw: None)
+            ref = design_spring(traj, act, knots=knots)
+        assert ref.solver == cont.SOLVER_QP
+        assert d.objective_value <= ref.objective_value + 1e-8 * abs(ref.objective_value)
+        assert d.objective_value == pytest.approx(ref.objective_value, rel=1e-7)
+    assert sum(taken) >= 8, taken

@@ -54,6 +54,8 @@ __all__ = ["COVERS", "covers", "knots_for", "KnotRows", "energy_convex_slope", "
 #: The limits the stand-in design covers (friction neglected, as in the paper's method).
 COVERS = (VelocityLimit, ElongationLimit, TorqueLimit, CurrentLimit, VoltageLimit)
 
+#: The name of the direct QP path.
+SOLVER_QP = "CLARABEL (continuous QP)"
 #: Clarabel's gap and feasibility tolerances (of the normalised QP).
 _TOL = 1e-11
 
@@ -277,6 +279,109 @@ def _peak_rows(rows: KnotRows, con):
     return o, m
 
 
+def _kkt_optimum(Q, a1, w, o, m, lower, upper):
+    r"""The minimiser of :math:`c^TQc + a_1^Tc + \sum_i w_i|o_i + m_ic|` on the box, with its KKT certificate, or None.
+
+    A Huber-smoothed problem is solved by projected Newton steps with the smoothing width shrinking
+    to nothing; its solution names the samples at their kink (:math:`o_i + m_ic = 0`), the other
+    samples' signs and the knots at a bound. The equality-constrained QP of that pattern is then
+    solved exactly, and the point is returned only if it *is* the optimum: every other sample keeps
+    its sign, every kink's multiplier lies in :math:`[-w_i, w_i]` (a subgradient of its term), every
+    bound's multiplier has the sign of a bound holding the point back (the KKT conditions of a
+    convex problem, to round-off). Otherwise None: the caller solves the QP with Clarabel.
+    """
+    K = a1.size
+    up = math.inf if upper is None else upper
+    c = np.clip(np.full(K, max(lower, 1e-3)), lower, up)
+    delta0 = delta = max(float(np.median(np.abs(o + m @ c))), 1e-12) if o.size else 1.0
+
+    def F(cc, delta):
+        xx = o + m @ cc
+        hub = np.where(np.abs(xx) <= delta, xx * xx / (2 * delta), np.abs(xx) - delta / 2)
+        return float(cc @ Q @ cc + a1 @ cc + w @ hub)
+
+    for _ in range(14):  # continuation: the smoothing width shrinks by 10 per stage
+        for _ in range(15):  # projected Newton steps on the smoothed problem
+            x = o + m @ c
+            inner = np.abs(x) <= delta
+            g = 2.0 * Q @ c + a1 + m.T @ (w * np.where(inner, x / delta, np.sign(x)))
+            H = 2.0 * Q + (m[inner].T * (w[inner] / delta)) @ m[inner]
+            free = ~(((c <= lower) & (g > 0)) | ((c >= up) & (g < 0)))
+            if not np.any(free):
+                break
+            step = np.zeros(K)
+            try:
+                step[free] = -np.linalg.solve(H[np.ix_(free, free)], g[free])
+            except np.linalg.LinAlgError:
+                return None
+            f0, t = F(c, delta), 1.0
+            for _ in range(30):
+                cn = np.clip(c + t * step, lower, up)
+                if F(cn, delta) <= f0:
+                    break
+                t *= 0.25
+            else:
+                break
+            moved = float(np.max(np.abs(cn - c)))
+            c = cn
+            if moved <= 1e-10 * (1.0 + float(np.max(np.abs(c)))):
+                break
+        if delta <= 1e-4 * delta0:
+            out = _kkt_certify(Q, a1, w, o, m, lower, up, c, delta)
+            if out is not None:
+                return out
+        delta *= 0.1
+    return None
+
+
+def _kkt_certify(Q, a1, w, o, m, lower, up, c, delta):
+    """The exact optimum of the sign pattern and kink set that ``c`` names, if its KKT conditions hold; else None."""
+    K = a1.size
+    x = o + m @ c
+    tol = 10.0 * delta + 1e-12 * (np.abs(o) + np.abs(m) @ np.abs(c))
+    kink = np.abs(x) <= tol
+    at_lo, at_hi = c <= lower + 1e-12 * (1.0 + abs(lower)), c >= up - 1e-12 * (1.0 + abs(up))
+    s = np.sign(x)
+    g = a1 + m[~kink].T @ (w[~kink] * s[~kink])
+    E = np.vstack([m[kink], np.eye(K)[at_lo | at_hi]])
+    e = np.concatenate([-o[kink], np.where(at_lo, lower, up)[at_lo | at_hi]])
+    nE = E.shape[0]
+    if nE > K or (nE and np.linalg.matrix_rank(E) < nE):
+        return None
+    kkt = np.block([[2.0 * Q, E.T], [E, np.zeros((nE, nE))]])
+    try:
+        sol = np.linalg.solve(kkt, np.concatenate([-g, e]))
+    except np.linalg.LinAlgError:
+        return None
+    c, nu = sol[:K], sol[K:]
+    x = o + m @ c
+    size = np.abs(o) + np.abs(m) @ np.abs(c)
+    nk = int(np.sum(kink))
+    ok = (np.all(s[~kink] * x[~kink] >= -1e-12 * size[~kink])  # the other samples keep their signs
+          and np.all(np.abs(nu[:nk]) <= w[kink] * (1 + 1e-9))  # kink multipliers: subgradients
+          and np.all(c >= lower - 1e-12 * (1.0 + abs(lower))) and np.all(c <= up + 1e-12 * (1.0 + abs(up))))
+    b = nu[nk:]
+    lo_rows = at_lo[at_lo | at_hi]
+    grad_scale = float(np.max(np.abs(g)) + np.max(np.abs(2.0 * Q @ c)) + 1e-300)
+    ok = ok and np.all(b[lo_rows] <= 1e-9 * grad_scale) and np.all(b[~lo_rows] >= -1e-9 * grad_scale)
+    return np.clip(c, lower, up) if ok else None
+
+
+def _limits_hold(rows, constraints, c) -> bool:
+    """Every stand-in limit (friction neglected) at knot values ``c``, from the rows, to ``FEASIBILITY_RTOL``."""
+    for con in constraints:
+        B = con.bound * (1 + FEASIBILITY_RTOL)
+        for kr in rows:
+            if isinstance(con, ElongationLimit):
+                v = np.abs(kr.elongation_rows @ c)
+            else:
+                o, m = _peak_rows(kr, con)
+                v = np.abs(o + m @ c)
+            if float(np.max(v)) > B:
+                return False
+    return True
+
+
 def solve_standin(tasks, actuator, constraints, knots, lower, upper):
     """The exact optimum of eq. 9 with the :math:`\\alpha'` term over the knot values, limits with friction neglected.
 
@@ -302,7 +407,10 @@ def solve_standin(tasks, actuator, constraints, knots, lower, upper):
     rows : list of KnotRows
         Each task's rows (reused by the true-model step).
     solve_time_s : float
-        Clarabel's own time [s].
+        The solver's own time [s].
+    solver : str
+        ``"KKT (continuous QP, certified)"`` when the optimum on the bounds meets every limit and its
+        KKT conditions are verified (:func:`_kkt_optimum`), else ``SOLVER_QP`` (Clarabel on the whole QP).
 
     Raises
     ------
@@ -336,6 +444,13 @@ def solve_standin(tasks, actuator, constraints, knots, lower, upper):
     z = np.abs(qd[td != 0] / td[td != 0])
     scale = float(np.median(z)) if z.size else 0.0
     scale = scale if scale > 0 and math.isfinite(scale) else 1e-3
+    t0 = time.perf_counter()
+    fast = _kkt_optimum(A2 * scale * scale, a1 * scale, abs_w, abs_o, abs_m * scale, lower / scale,
+                        None if upper is None else upper / scale)
+    if fast is not None and _limits_hold(rows, constraints, fast * scale):  # the optimum on the box meets the limits
+        c = fast * scale
+        value = float(c @ A2 @ c + a1 @ c + a0 + np.sum(abs_w * np.abs(abs_o + abs_m @ c)))
+        return c, value, rows, time.perf_counter() - t0, "KKT (continuous QP, certified)"
     size = float(np.sum(np.abs(A2)) * scale * scale + np.sum(np.abs(a1)) * scale + np.sum(abs_w * np.abs(abs_o)))
     size = size if size > 0 and math.isfinite(size) else 1.0
     na = abs_w.size
@@ -391,7 +506,7 @@ def solve_standin(tasks, actuator, constraints, knots, lower, upper):
     c = np.asarray(sol.x[:K], dtype=float) * scale
     c = np.clip(c, lower, math.inf if upper is None else upper)
     value = float(c @ A2 @ c + a1 @ c + a0 + np.sum(abs_w * np.abs(abs_o + abs_m @ c)))
-    return c, value, rows, elapsed
+    return c, value, rows, elapsed, SOLVER_QP
 
 
 class ContinuousDesign(SpringDesign):
@@ -470,7 +585,7 @@ def covers_request(req) -> str | None:
 
 def _standin_design(req, knots):
     t0 = time.perf_counter()
-    c, value, rows, _ = solve_standin(req.tasks, req.actuator, req.constraints, knots, req.lower, req.upper)
+    c, value, rows, _, solver = solve_standin(req.tasks, req.actuator, req.constraints, knots, req.lower, req.upper)
     spring = spring_of(knots, c)
     table = standin_limits(req.tasks, req.actuator, req.constraints, spring)  # by the kernels, α' kept
     kernel = sum(t.weight * energy_convex_slope(t.trajectory, t.actuator or req.actuator, spring) for t in req.tasks)
@@ -481,7 +596,7 @@ def _standin_design(req, knots):
     if not abs(kernel - value) <= 1e-9 * max(abs(kernel), abs(value), 1e-300) + 1e-12:
         raise SolverError(f"the continuous stand-in's eq. 9 {value!r} J differs from the kernels' {kernel!r} J",
                           "inconsistent")
-    d = ContinuousDesign(spring, req.objective.labels, kernel, table, "exact", "CLARABEL (continuous QP)",
+    d = ContinuousDesign(spring, req.objective.labels, kernel, table, "exact", solver,
                          "optimal", elapsed, req.tasks, req.actuator, None, constraint_list=req.constraints,
                          scales=req.scales)
     return d, c, rows
