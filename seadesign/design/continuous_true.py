@@ -270,14 +270,17 @@ def _descend(ts, constraints, c, lower, upper):
     e = sum(t.energy(c) for t in ts)
     searches = 0
 
+    states = [t.state(c) for t in ts]
+
     def search(d):
-        nonlocal c, e, searches
+        nonlocal c, e, searches, states
         searches += 1
-        step = line_search(ts, constraints, c, d, lower, upper, e, [t.state(c) for t in ts])
+        step = line_search(ts, constraints, c, d, lower, upper, e, states)
         if step is None:
             return False
         c = np.maximum(c + step[0] * d, lower)
         e = sum(t.energy(c) for t in ts)
+        states = [t.state(c) for t in ts]
         return True
 
     while searches < _MAX_SEARCHES:
