@@ -19,7 +19,7 @@ from scipy.optimize import brentq
 
 from .. import data as _data
 from ..design import design_spring
-from ..energy import electrical_energy_per_cycle, energy_convex
+from ..energy import electrical_energy_per_cycle, energy_convex, energy_exact
 from ..friction import identify_friction, motor_side_torque_nm, spring_side_torque_nm
 from ..parameters import ActuatorParams, ThermalParams
 from ..thermal import runaway_current_a, winding_temperature, winding_temperature_constant_current
@@ -368,8 +368,8 @@ def beyond_summary(actuator: ActuatorParams, body_mass_kg: float = 70.0, draws: 
     b = atlas.best_gear_ratio(walk, actuator, ratios, limits)
     act = actuator.replace(gear_ratio=b["best_ratio"])
     at_paper = atlas.design_cell(walk, actuator, limits, ThermalParams.table_i())
-    lin = design_spring(walk, act, **limits)
-    rigid = energy_convex(walk, act, 0.0)
+    lin = design_spring(walk, act, model="true", **limits)  # the true model, as the atlas's sweep that chose r
+    rigid = energy_exact(walk, act, 0.0)
     nl = atlas.nonlinear_gain(ankle, actuator.replace(gear_ratio=atlas.best_gear_ratio(ankle, actuator, ratios, limits)
                                                       ["best_ratio"]), limits)
     import warnings
@@ -386,10 +386,11 @@ def beyond_summary(actuator: ActuatorParams, body_mass_kg: float = 70.0, draws: 
          "feasible" if at_paper["feasible"] else f"infeasible ({at_paper['conflicts']} limit)"),
         ("best gear ratio for knee walking (sweep 5–150, 60 ratios)",
          f"r = {b['best_ratio']:.1f} (feasible {b['window'][0]:.1f}–{b['window'][1]:.1f}): "
-         f"{1e3 * lin.compliance_rad_per_nm:.2f} mrad/(N·m), {lin.energy_convex_j:.2f} J/cycle vs "
-         f"{rigid:.2f} J rigid ({100 * (1 - lin.energy_convex_j / rigid):.0f} % less)"),
-        ("nonlinear ankle spring, walking, 12 segments",
-         f"{nl['saving_j']:.2f} J/cycle ({nl['saving_pct']:.1f} %) below the best linear spring"),
+         f"{1e3 * lin.compliance_rad_per_nm:.2f} mrad/(N·m), {lin.energy_exact_j:.2f} J/cycle by eq. 8 (limits with "
+         f"friction kept) vs {rigid:.2f} J rigid ({100 * (1 - lin.energy_exact_j / rigid):.0f} % less)"),
+        ("nonlinear ankle spring, walking, 12 segments (eq. 10, designed on the stand-in)",
+         f"{nl['saving_j']:.2f} J/cycle ({nl['saving_pct']:.1f} %) below the best linear spring by eq. 9; "
+         f"{nl['linear'].energy_exact_j - nl['nonlinear'].energy_exact_j:.2f} J/cycle by eq. 8"),
         ("Monte Carlo violation rate (50–110 kg, cadence ±15 %, spring ±10 %, motor ±5 %)",
          f"nominal {t.loc['nominal', 'violation_pct']:.1f} %, robust {t.loc['robust', 'violation_pct']:.1f} % "
          f"({draws} draws)"),
