@@ -461,3 +461,24 @@ def test_true_model_voltage_with_inductance_against_brute_force(seed):
     assert d.objective_value == pytest.approx(e_x, rel=1e-9)
     assert d.objective_value <= float(np.min(vals[ok, 1])) + 1e-9 * abs(float(np.min(vals[ok, 1])))
     assert d.feasible_with_friction
+
+
+def test_margins_with_friction_from_the_independent_reference():
+    """A stand-in design that breaks its supply with friction kept has a negative margin there, of the right size."""
+    rng = np.random.default_rng(21)
+    traj = spring_like(rng, n=200)
+    act = sd.ActuatorParams.table_i().replace(coulomb_nm=0.08, gear_ratio=60.0)
+    free = design_spring(traj, act)
+    v_free = float(reference(traj, act, np.array([free.compliance_rad_per_nm]))["max_voltage_v"][0])
+    d = None
+    for f in np.linspace(0.90, 1.0, 41):  # a bound the stand-in meets without friction and breaks with it
+        cand = design_spring(traj, act, max_voltage_v=f * v_free)
+        if not cand.feasible_with_friction:
+            d, bound = cand, f * v_free
+            break
+    assert d is not None  # the inputs do give such a design
+    v = float(reference(traj, act, np.array([d.compliance_rad_per_nm]))["max_voltage_v"][0])
+    margin = d.margins_with_friction["max_voltage_v"]
+    assert margin < 0 and margin == pytest.approx(1.0 - v / bound, rel=1e-9)
+    t = design_spring(traj, act, model="true", max_voltage_v=bound)
+    assert all(m >= -FEASIBILITY_RTOL for m in t.margins_with_friction.values())

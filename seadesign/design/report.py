@@ -128,6 +128,16 @@ class SpringDesign:
                                     fallback=self.constraints)
 
     @property
+    def margins_with_friction(self) -> dict:
+        """``name -> margin`` of every limit with friction kept, :math:`1 - \\text{value}/\\text{bound}` [-].
+
+        Positive: the limit holds with that share of its bound to spare; negative: it breaks by
+        that share (:attr:`limits_with_friction` holds the values and bounds).
+        """
+        return {k: (1.0 - v / b if b != 0 else (0.0 if v == 0 else -math.inf))
+                for k, (v, b) in self.limits_with_friction.items()}
+
+    @property
     def feasible_with_friction(self) -> bool:
         """Whether every limit holds with friction kept (to ``FEASIBILITY_RTOL``): what the hardware must survive."""
         return all(v <= b * (1 + FEASIBILITY_RTOL) for v, b in self.limits_with_friction.values())
