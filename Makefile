@@ -36,13 +36,14 @@ benchmark: $(STAMP)  ## the design core against the old one, the nonlinear solve
 MUTATION_DIR ?= $(or $(TMPDIR),/tmp)/seadesign-mutation
 MUTATE ?=
 MUTATION_TESTS ?=
-mutation: $(STAMP)  ## mutmut over the physics modules in a scratch copy (slow, not CI); MUTATE=, MUTATION_TESTS= narrow it
+MUTATION_CHILDREN ?= 1
+mutation: $(STAMP)  ## mutmut over the physics modules in a scratch copy (slow, not CI); MUTATE=, MUTATION_TESTS= narrow it, MUTATION_CHILDREN= (default 1) sets the parallel runs
 	$(BIN)/pip install --quiet mutmut==3.8.1
 	rm -rf $(MUTATION_DIR) && mkdir -p $(MUTATION_DIR)
 	cp -r seadesign tests data pyproject.toml $(MUTATION_DIR)/
 	cp mutation/setup.cfg $(MUTATION_DIR)/setup.cfg
 	$(abspath $(BIN))/python mutation/only.py $(MUTATION_DIR)/setup.cfg "$(MUTATE)" "$(MUTATION_TESTS)"
-	cd $(MUTATION_DIR) && $(abspath $(BIN))/mutmut run --max-children $(shell nproc)
+	cd $(MUTATION_DIR) && $(abspath $(BIN))/mutmut run --max-children $(MUTATION_CHILDREN)
 	cd $(MUTATION_DIR) && $(abspath $(BIN))/mutmut results --all true > results.txt; \
 	  $(abspath $(BIN))/python $(CURDIR)/mutation/score.py results.txt
 
