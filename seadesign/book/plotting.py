@@ -15,12 +15,33 @@ __all__ = ["use_style", "plot_energy_curves", "plot_thermal", "plot_torque_model
 SYNTHETIC_NOTE = "synthetic data (simulated bench)"
 
 
-def use_style():
-    """A quiet, print-friendly style for the book's figures."""
-    import matplotlib as mpl
-    import seaborn as sns
+#: seaborn 0.13's theme ``set_theme(context="notebook", style="whitegrid", palette="colorblind")`` as the
+#: matplotlib settings it makes (its "rocket" colour map aside: no figure of the book uses one), so that a
+#: kernel does not import seaborn (and scipy.stats) for it: ~2 s of CPU per notebook.
+#: ``tests/test_book_style.py`` holds it to seaborn's own.
+SEABORN_THEME = {
+    "axes.axisbelow": True, "axes.edgecolor": ".8", "axes.grid": True, "axes.labelcolor": ".15",
+    "axes.labelsize": 12.0, "axes.linewidth": 1.25, "axes.titlesize": 12.0,
+    "font.sans-serif": ["Arial", "DejaVu Sans", "Liberation Sans", "Bitstream Vera Sans", "sans-serif"],
+    "font.size": 12.0, "grid.color": ".8", "grid.linewidth": 1.0, "legend.fontsize": 11.0,
+    "legend.title_fontsize": 12.0, "lines.solid_capstyle": "round", "patch.edgecolor": "w",
+    "patch.force_edgecolor": True, "text.color": ".15", "xtick.bottom": False, "xtick.color": ".15",
+    "xtick.labelsize": 11.0, "xtick.major.size": 6.0, "xtick.major.width": 1.25, "xtick.minor.size": 4.0,
+    "xtick.minor.width": 1.0, "ytick.color": ".15", "ytick.labelsize": 11.0, "ytick.left": False,
+    "ytick.major.size": 6.0, "ytick.major.width": 1.25, "ytick.minor.size": 4.0, "ytick.minor.width": 1.0,
+}
+#: seaborn's "colorblind" palette.
+COLORBLIND = ["#0173b2", "#de8f05", "#029e73", "#d55e00", "#cc78bc", "#ca9161", "#fbafe4", "#949494", "#ece133",
+              "#56b4e9"]
 
-    sns.set_theme(context="notebook", style="whitegrid", palette="colorblind")
+
+def use_style():
+    """A quiet, print-friendly style for the book's figures (seaborn's whitegrid theme, colour-blind palette)."""
+    import matplotlib as mpl
+    from cycler import cycler
+
+    mpl.rcParams.update(SEABORN_THEME)
+    mpl.rcParams["axes.prop_cycle"] = cycler(color=COLORBLIND)
     mpl.rcParams.update({"figure.dpi": 96, "savefig.dpi": 150, "figure.figsize": (7.5, 4.0), "axes.titlesize": 11})
 
 
