@@ -400,6 +400,10 @@ def energy_convex(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> flo
     """
     _check(traj, actuator)
     _warn_if_open(traj, "energy_convex")
+    if hasattr(spring, "compliance_slope_at"):  # continuous compliance: its α'(τ)τ̇² term kept, as in eqs. 7 and 8
+        from .design.continuous import energy_convex_slope
+
+        return energy_convex_slope(traj, actuator, spring)
     c = energy_coefficients(traj, actuator)
     return float(c.dt_s * np.sum(eq9_per_sample(c, compliance_samples(traj, spring))))
 

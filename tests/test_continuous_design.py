@@ -259,8 +259,13 @@ def test_equal_knots_give_eq9_as_printed_and_the_slope_term_matters():
     eq9, eq8, _, _ = reference(traj, act, sp.knots_nm, sp.compliances_rad_per_nm)
     assert energy_convex_slope(traj, act, sp) == pytest.approx(float(eq9[0]), rel=1e-12)
     assert sd.energy_exact(traj, act, sp) == pytest.approx(float(eq8[0]), rel=1e-12)
-    # eq. 9 as printed (energy_convex) drops the term: a different number for a spring with a slope
-    assert abs(sd.energy_convex(traj, act, sp) - float(eq9[0])) > 1e-6 * abs(float(eq9[0]))
+    # the public eq. 9 keeps the term for a continuous spring; eq. 9 as printed (the term dropped) differs
+    assert sd.energy_convex(traj, act, sp) == pytest.approx(float(eq9[0]), rel=1e-12)
+    from seadesign.energy import energy_coefficients, eq9_per_sample
+
+    c = energy_coefficients(traj, act)
+    printed = float(c.dt_s * np.sum(eq9_per_sample(c, sp.compliance_at(traj.torque_nm))))
+    assert abs(printed - float(eq9[0])) > 1e-6 * abs(float(eq9[0]))
 
 
 @pytest.mark.parametrize("kwargs, match", [
@@ -322,3 +327,17 @@ def test_certified_kkt_path_agrees_with_clarabel(monkeypatch):
         assert d.objective_value <= ref.objective_value + 1e-8 * abs(ref.objective_value)
         assert d.objective_value == pytest.approx(ref.objective_value, rel=1e-7)
     assert sum(taken) >= 8, taken
+
+
+def test_energy_convex_keeps_the_slope_term_for_a_continuous_spring():
+    """The public eq. 9 of a continuous spring is the one its designs minimise (the α' term kept), not eq. 9 as printed."""
+    from seadesign.energy import eq9_per_sample, energy_coefficients
+    from seadesign.springs_continuous import ContinuousSpring
+
+    traj, act = sd.LoadTrajectory.sinusoid(2.0), sd.ActuatorParams.table_i()
+    sp = ContinuousSpring(np.array([-12.0, 0.0, 12.0]), np.array([0.004, 0.009, 0.005]))
+    kept = sd.energy_convex(traj, act, sp)
+    assert kept == pytest.approx(energy_convex_slope(traj, act, sp), rel=1e-12)
+    c = energy_coefficients(traj, act)
+    printed = float(c.dt_s * np.sum(eq9_per_sample(c, sp.compliance_at(traj.torque_nm))))
+    assert abs(kept - printed) > 1e-6 * abs(printed)  # the term is not negligible here: the check can fail

@@ -213,7 +213,9 @@ def energy_convex_slope(traj, actuator, spring) -> float:
     :func:`~seadesign.energy.eq9_per_sample` with :math:`\gamma_{2,i}` moved by
     :math:`-I_m r\alpha'(\tau_{l,i})\dot\tau_{l,i}^2` (eq. 1 of the acceleration term), so that
     :math:`\gamma_{1i}\alpha_i + \gamma_{2i}` is the friction-free motor torque with the term kept.
-    :func:`~seadesign.energy.energy_convex` itself evaluates eq. 9 as printed (the term dropped).
+    :func:`~seadesign.energy.energy_convex` hands a spring with continuous compliance to this
+    function; for the other springs it evaluates eq. 9 as printed (a piecewise-constant compliance
+    has no finite :math:`\alpha'`).
     """
     from ..energy import energy_coefficients
     from ..springs import as_spring
