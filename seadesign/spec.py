@@ -344,7 +344,7 @@ def _thermal(design, record, thermal, duration, t_max, ambient_c) -> dict:
     act = design._actuator
     i = _rms_current(design)
     try:
-        after = float(winding_temperature_constant_current(i, duration, act, thermal, n_points=61).winding_c[-1])
+        after = float(winding_temperature_constant_current(i, duration, act, thermal, n_points=2).winding_c[-1])
     except ValueError:
         after = math.inf
     try:
