@@ -32,14 +32,16 @@ def _rigid_peak_velocity(trajs):
 def test_elongation_against_velocity_names_both_with_their_values(traj, method):
     trajs = traj if isinstance(traj, list) else [traj]
     # half the rigid peak velocity needs compliance (eq. 7: the rigid motor is the fastest at this load, A_q/A_τ
-    # rests it), and an elongation of 1 µrad forbids any compliance that helps
+    # rests it), and an elongation of 20 µrad forbids any compliance that helps (it allows the default smallest
+    # compliance of a nonlinear spring, 1e-6 rad/(N·m) at these few N·m, so the conflict is the two limits')
     v = 0.5 * _rigid_peak_velocity(trajs)
     assert v == pytest.approx(0.5 * float(np.max(np.abs(motor_affine(SINE, ACT).velocity.offset))), rel=1e-12)
-    err = _conflict(traj, method=method, max_velocity_rad_per_s=v, max_elongation_rad=1e-6)
+    assert 1e-6 * float(np.max(np.abs(SINE.torque_nm))) < 2e-5
+    err = _conflict(traj, method=method, max_velocity_rad_per_s=v, max_elongation_rad=2e-5)
     assert set(err.conflicts) == {"max_velocity_rad_per_s (peak)", "max_elongation_rad"}
     msg = str(err)
     assert f"max_velocity_rad_per_s={v:g} (peak)" in msg, msg
-    assert "max_elongation_rad=1e-06" in msg, msg
+    assert "max_elongation_rad=2e-05" in msg, msg
 
 
 @pytest.mark.parametrize("traj", [SINE, [SINE, SLOW]])
@@ -60,9 +62,9 @@ def test_an_empty_box_names_both_ends_with_their_values():
 
 def test_rms_against_elongation_names_both_with_their_values():
     v = 0.5 * _rigid_peak_velocity([SINE]) / np.sqrt(2)  # half the rigid RMS of a sinusoid (peak/√2)
-    err = _conflict([SINE, SLOW], max_velocity_rad_per_s=v, velocity_norm="rms", max_elongation_rad=1e-7)
+    err = _conflict([SINE, SLOW], max_velocity_rad_per_s=v, velocity_norm="rms", max_elongation_rad=2e-5)
     assert {"max_velocity_rad_per_s (rms)", "max_elongation_rad"} <= set(err.conflicts)
-    assert f"max_velocity_rad_per_s={v:g} (rms)" in str(err) and "max_elongation_rad=1e-07" in str(err), str(err)
+    assert f"max_velocity_rad_per_s={v:g} (rms)" in str(err) and "max_elongation_rad=2e-05" in str(err), str(err)
 
 
 # ---------------------------------------------------------------------------- guard-rails of a nonlinear spring
@@ -143,7 +145,7 @@ def test_rigid_segments_are_reported_and_a_floored_spring_inverts():
 
     # a tight elongation limit drives some of the 12 segments of the walking knee to their lower bound
     kw = dict(segments=12, max_velocity_rad_per_s=True, max_elongation_rad=0.02)
-    rigid0 = design_spring(WALK_KNEE, ACT20, **kw)
+    rigid0 = design_spring(WALK_KNEE, ACT20, min_compliance_rad_per_nm=0.0, **kw)  # rigid segments allowed
     at_zero = np.flatnonzero(rigid0.spring.compliances_rad_per_nm == 0)
     assert at_zero.size  # the input does what the test needs
     with pytest.raises(ValueError, match="zero"):
