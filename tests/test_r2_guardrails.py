@@ -263,3 +263,6 @@ def test_the_ratio_bound_is_refused_by_the_exact_methods():
     assert StiffnessRatioLimit(2.0).value(None, np.array([1e-3])) == 1.0  # a linear spring has no neighbours
     assert StiffnessRatioLimit(2.0).value(None, np.array([1e-3, 0.0])) == np.inf
     assert StiffnessRatioLimit(1.5).tightened(0.5).bound == pytest.approx(1.25)
+    for bad in (0.5, float("nan"), "2", None):
+        with pytest.raises((TypeError, ValueError), match="max_stiffness_ratio"):
+            StiffnessRatioLimit(bad)

@@ -466,6 +466,15 @@ class StiffnessRatioLimit(Constraint):
     bound: float
     name: str = "max_stiffness_ratio"
 
+    def __post_init__(self):
+        from .._checks import as_float
+
+        rho = as_float("max_stiffness_ratio", self.bound)
+        if not rho >= 1.0:
+            raise ValueError(f"max_stiffness_ratio must be at least 1 (neighbouring stiffnesses within that factor), "
+                             f"got {self.bound!r}")
+        object.__setattr__(self, "bound", rho)
+
     #: Compliances enter the CVXPY constraints in mrad/(N·m), so that its tolerance is relative.
     _SCALE = 1e3
 
