@@ -7,6 +7,7 @@ from hypothesis import given, settings, strategies as st
 
 import seadesign as sd
 from seadesign.design import InfeasibleDesignError, design_spring
+from seadesign.design.problem import NONLINEAR_MIN_COMPLIANCE_RAD_PER_NM
 from seadesign.baselines import grid_search, natural_dynamics_compliance, nonlinear_optimization
 from seadesign.energy import energy_exact_curve
 
@@ -101,9 +102,13 @@ def test_nonlinear_never_worse_than_linear(actuator):
         tr = random_periodic(rng)
         lin = design_spring(tr, actuator)
         for m in (2, 5, 12):
-            nl = design_spring(tr, actuator, segments=m)
+            # the law needs the same bounds: a nonlinear spring's default floor (NONLINEAR_MIN_COMPLIANCE_RAD_PER_NM)
+            # keeps it invertible, so against the linear optimum (floor 0) it is compared with the floor 0 too
+            nl = design_spring(tr, actuator, segments=m, min_compliance_rad_per_nm=0.0)
             assert nl.objective_value <= lin.objective_value + 1e-6 * abs(lin.objective_value) + 1e-9
             assert np.all(nl.spring.compliances_rad_per_nm >= -1e-12)
+            floor = design_spring(tr, actuator, segments=m)  # the default floor holds
+            assert np.all(floor.spring.compliances_rad_per_nm >= NONLINEAR_MIN_COMPLIANCE_RAD_PER_NM)
 
 
 def test_nonlinear_constraints_and_user_breakpoints(actuator):

@@ -83,7 +83,8 @@ def test_5_cvxpy_designs_meet_tight_bounds(actuator):
     traj = sd.LoadTrajectory.sinusoid(2.0)
     for segments in (1, 4):
         try:
-            d = design_spring(traj, actuator, segments=segments, method="cvxpy", max_elongation_rad=1e-9)
+            d = design_spring(traj, actuator, segments=segments, method="cvxpy", max_elongation_rad=1e-9,
+                              min_compliance_rad_per_nm=0.0)  # (the nonlinear default floor would conflict)
         except SolverError as exc:  # refused, naming the constraint, is acceptable; a violation is not
             assert "max_elongation_rad" in str(exc)
             continue

@@ -111,6 +111,7 @@ def _design_kwargs(lim):
                  voltage="max_voltage_v", lower="min_compliance_rad_per_nm", upper="max_compliance_rad_per_nm",
                  tol="compliance_tolerance")
     kw = {names[k]: v for k, v in lim.items() if k in names and v is not None}
+    kw.setdefault("min_compliance_rad_per_nm", 0.0)  # the reference's floor (design_spring's nonlinear default is 1e-6)
     if lim.get("v_rms") is not None:
         kw.update(max_velocity_rad_per_s=lim["v_rms"], velocity_norm="rms")
     if lim.get("frictionless"):
@@ -400,7 +401,7 @@ def test_all_constraints_inactive_is_the_unconstrained_optimum():
     np.testing.assert_array_equal(loose.spring.compliances_rad_per_nm, free.spring.compliances_rad_per_nm)
     assert loose.active_constraints == ()
     rms = design_spring(trajs, ACT, segments=6, breakpoints_nm=b, weights=[1.0, 2.0], max_velocity_rad_per_s=1e6,
-                        velocity_norm="rms")
+                        velocity_norm="rms", min_compliance_rad_per_nm=0.0)
     np.testing.assert_array_equal(rms.spring.compliances_rad_per_nm, free.spring.compliances_rad_per_nm)
 
 
@@ -410,6 +411,7 @@ def test_infeasible_pairs_are_named():
     b = _breakpoints(rng, [tr.torque_nm], 4, False)
 
     def conflicts(**kw):
+        kw.setdefault("min_compliance_rad_per_nm", 0.0)  # the floor these conflicts are written for
         with pytest.raises(InfeasibleDesignError) as exc:
             design_spring(tr, ACT, segments=4, breakpoints_nm=b, method="exact", **kw)
         with pytest.raises(InfeasibleDesignError):  # CVXPY agrees that it is infeasible

@@ -104,7 +104,8 @@ BAD = {"array1": [a for a in ARRAY if a != "short"], "positive": POSITIVE, "nonn
 
 # Where a bad value is legitimately the 'off' switch of an optional argument.
 ALLOWED_NONE = {("design_spring", "max_elongation_rad"), ("design_spring", "max_velocity_rad_per_s"),
-                ("design_spring", "max_voltage_v")}
+                ("design_spring", "max_voltage_v"),
+                ("design_spring", "min_compliance_rad_per_nm")}  # None: the documented default floor
 ALLOWED = ALLOWED_NONE | {("design_spring", "max_velocity_rad_per_s", True)}
 
 FLAT = [(name, arg, kind, bad) for name, fn, good, args in CASES for arg, kind in args.items()

@@ -98,7 +98,7 @@ def _interval_columns(slope, offset, bound):
 
 def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=None, max_velocity_rad_per_s=None,
                        max_elongation_rad=None, max_torque_nm=None, max_voltage_v=None, max_current_a=None,
-                       min_compliance_rad_per_nm: float = 0.0, max_compliance_rad_per_nm=None, segments: int = 1,
+                       min_compliance_rad_per_nm: float | None = None, max_compliance_rad_per_nm=None, segments: int = 1,
                        breakpoints_nm=None, model: str = "convex") -> BatchDesigns:
     """The energy-optimal linear spring (eq. 9) at every gear ratio at once, vectorised over the ratios.
 
@@ -121,7 +121,8 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
     max_current_a : float, optional
         Peak motor current [A], friction neglected (as for :func:`~seadesign.design.design_spring`).
     min_compliance_rad_per_nm, max_compliance_rad_per_nm : float, optional
-        Compliance bounds [rad/(N·m)].
+        Compliance bounds [rad/(N·m)]; the lower one by default as for
+        :func:`~seadesign.design.design_spring` (0 linear, a small floor for a nonlinear spring).
     segments : int, default 1
         ``m > 1``: a nonlinear spring of ``m`` segments at every ratio: the
         segments' problems for all ratios at once, and the exact decomposition solver of
@@ -158,7 +159,8 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
     tasks = normalised(as_tasks(traj, weights))  # energies are a weighted mean per cycle, as design_spring's
     if any(t.actuator is not None for t in tasks):
         raise ValueError("design_gear_ratios: tasks with their own actuator are not supported; pass one actuator")
-    lower, upper = compliance_bounds(min_compliance_rad_per_nm, max_compliance_rad_per_nm)
+    lower, upper = compliance_bounds(min_compliance_rad_per_nm, max_compliance_rad_per_nm,
+                                     as_int("segments", segments, minimum=1))
     upper = np.inf if upper is None else upper
     cons = build_constraints(actuator.replace(gear_ratio=float(r[0])), max_velocity_rad_per_s=max_velocity_rad_per_s,
                              max_elongation_rad=max_elongation_rad, max_torque_nm=max_torque_nm,

@@ -172,7 +172,7 @@ def design_spring(
     max_winding_temperature_c: float | None = None,
     thermal=None,
     winding_inductance_h: float | None = None,
-    min_compliance_rad_per_nm: float = 0.0,
+    min_compliance_rad_per_nm: float | None = None,
     max_compliance_rad_per_nm: float | None = None,
     compliance_tolerance: float = 0.0,
     aggregate: str = "sum",
@@ -254,7 +254,9 @@ def design_spring(
         spectral derivative of the periodic current
         (:class:`~seadesign.design.drive_limits.InductiveVoltageLimit`).
     min_compliance_rad_per_nm, max_compliance_rad_per_nm : float, optional
-        Bounds on every compliance [rad/(N·m)] (0 and none by default).
+        Bounds on every compliance [rad/(N·m)]. The lower one by default (None): 0 for a linear
+        spring, ``NONLINEAR_MIN_COMPLIANCE_RAD_PER_NM`` (1e-6, a stiffness of 1e6 N·m/rad) for a
+        nonlinear one, so that every segment's torque–deflection line inverts; no upper one.
     compliance_tolerance : float, default 0
         Relative manufacturing tolerance ``x``: every constraint must hold
         for the compliance scaled by ``1 - x`` and ``1 + x``, and the
@@ -338,7 +340,7 @@ def design_spring(
         raise ValueError(f"method must be 'auto', 'exact' or 'cvxpy', got {method!r}")
     if aggregate not in ("sum", "max"):
         raise ValueError(f"aggregate must be 'sum' or 'max', got {aggregate!r}")
-    lower, upper = compliance_bounds(min_compliance_rad_per_nm, max_compliance_rad_per_nm)
+    lower, upper = compliance_bounds(min_compliance_rad_per_nm, max_compliance_rad_per_nm, segments)
     scales = _scales(compliance_tolerance)
     breakpoints = resolve_breakpoints(tasks, segments, breakpoints_nm)
     cons = build_constraints(actuator, max_velocity_rad_per_s=max_velocity_rad_per_s, velocity_norm=velocity_norm,
