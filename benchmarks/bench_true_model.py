@@ -51,6 +51,14 @@ def main(quick: bool = False) -> None:
     true = time.perf_counter() - t0
     rows.append((f"gear sweep, {K} ratios, n=300", convex, true, None, (np.nanmin(b9.energy_exact_j),
                                                                          np.nanmin(b8.energy_exact_j))))
+    # every objective at batch speed: the frictionless objective's sweep against eq. 9's, same limits
+    from seadesign.tasks import gear_ratio_sweep
+
+    lim3 = dict(max_velocity_rad_per_s=True, max_torque_nm=2.0, max_voltage_v=act.voltage_v)
+    t_e9 = median_time(lambda: gear_ratio_sweep(traj, act, ratios, **lim3), 3)
+    t_fl = median_time(lambda: gear_ratio_sweep(traj, act, ratios, objective="energy_frictionless", **lim3), 3)
+    print(f"gear sweep, {K} ratios, peak velocity, torque and voltage: eq. 9 {1e3 * t_e9:.1f} ms, "
+          f"objective='energy_frictionless' {1e3 * t_fl:.1f} ms: {t_fl / t_e9:.2f}x (goal: batch speed, <= 2x)")
     print(f"{'workload':34s} {'eq. 9 [ms]':>11s} {'true [ms]':>10s} {'true/eq.9':>10s}  goal")
     for name, c, t, goal, _ in rows:
         verdict = (f"<= {goal:g}x: {'met' if t / c <= goal else 'NOT met'}" if goal is not None

@@ -332,8 +332,11 @@ def gear_ratio_sweep(traj, actuator: ActuatorParams, gear_ratios, motors: dict |
     motors = motors or {"actuator": actuator}
     batch_kw = {"max_velocity_rad_per_s", "max_elongation_rad", "max_torque_nm", "max_voltage_v", "max_current_a",
                 "min_compliance_rad_per_nm", "max_compliance_rad_per_nm", "weights", "segments", "breakpoints_nm",
-                "model"}
-    vectorised = (set(design_kw) <= batch_kw and design_kw.get("velocity_norm", "peak") == "peak")
+                "model", "objective"}
+    vectorised = (set(design_kw) <= batch_kw and design_kw.get("velocity_norm", "peak") == "peak"
+                  and design_kw.get("objective", "energy") in ("energy", "energy_frictionless")
+                  and not (design_kw.get("objective") == "energy_frictionless"
+                           and (design_kw.get("segments", 1) != 1 or "breakpoints_nm" in design_kw)))
     true_model = design_kw.get("model", "convex") == "true"
     rows = []
     for name, act in motors.items():

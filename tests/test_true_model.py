@@ -482,3 +482,34 @@ def test_margins_with_friction_from_the_independent_reference():
     assert margin < 0 and margin == pytest.approx(1.0 - v / bound, rel=1e-9)
     t = design_spring(traj, act, model="true", max_voltage_v=bound)
     assert all(m >= -FEASIBILITY_RTOL for m in t.margins_with_friction.values())
+
+
+def test_frictionless_objective_gear_sweep_is_vectorised_and_matches_design_spring():
+    from seadesign.design.batch import design_gear_ratios
+    from seadesign.tasks import gear_ratio_sweep
+
+    rng = np.random.default_rng(33)
+    traj = spring_like(rng, n=180)
+    act = sd.ActuatorParams.table_i().replace(coulomb_nm=0.08)
+    ratios = np.linspace(8.0, 150.0, 25)
+    limits = dict(max_velocity_rad_per_s=True, max_voltage_v=30.0, max_torque_nm=2.0)
+    sweep = design_gear_ratios(traj, act, ratios, objective="energy_frictionless", **limits)
+    plain = design_gear_ratios(traj, act, ratios, **limits)
+    assert sweep.feasible.sum() >= 5
+    moved = 0
+    for k, g in enumerate(ratios):
+        a = act.replace(gear_ratio=float(g))
+        try:
+            d = design_spring(traj, a, objective="energy_frictionless", **limits)
+        except InfeasibleDesignError:
+            assert not sweep.feasible[k]
+            continue
+        assert sweep.feasible[k]
+        assert sweep.compliance_rad_per_nm[k] == pytest.approx(d.compliance_rad_per_nm, rel=1e-9, abs=1e-15)
+        assert sweep.energy_convex_j[k] == pytest.approx(d.energy_convex_j, rel=1e-9)  # the actuator's own eq. 9
+        assert sweep.energy_exact_j[k] == pytest.approx(d.energy_exact_j, rel=1e-9)
+        moved += abs(sweep.compliance_rad_per_nm[k] - plain.compliance_rad_per_nm[k]) > 1e-9 * plain.compliance_rad_per_nm[k]
+    assert moved >= 3  # the objective differs from eq. 9's: the comparison can fail
+    table = gear_ratio_sweep(traj, act, ratios, objective="energy_frictionless", **limits)
+    np.testing.assert_allclose(table.compliance_mrad_per_nm.to_numpy()[sweep.feasible],
+                               1e3 * sweep.compliance_rad_per_nm[sweep.feasible], rtol=1e-12)

@@ -99,7 +99,7 @@ def _interval_columns(slope, offset, bound):
 def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=None, max_velocity_rad_per_s=None,
                        max_elongation_rad=None, max_torque_nm=None, max_voltage_v=None, max_current_a=None,
                        min_compliance_rad_per_nm: float | None = None, max_compliance_rad_per_nm=None, segments: int = 1,
-                       breakpoints_nm=None, model: str = "convex") -> BatchDesigns:
+                       breakpoints_nm=None, model: str = "convex", objective: str = "energy") -> BatchDesigns:
     """The energy-optimal linear spring (eq. 9) at every gear ratio at once, vectorised over the ratios.
 
     Gives, column by column, what :func:`~seadesign.design.design_spring` gives
@@ -129,6 +129,10 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
         :mod:`~seadesign.design.separable` for the ratios whose elongation limit binds.
     breakpoints_nm : array_like, optional
         The segments' torque breakpoints [N·m] (default: equal widths over the torque range and zero).
+    objective : {"energy", "energy_frictionless"}, default "energy"
+        Eq. 9, or eq. 9 with the Coulomb terms dropped (:math:`\\mu_t = 0`, as
+        :func:`~seadesign.design.design_spring`'s ``objective="energy_frictionless"``) minimised;
+        the reported energies are the actuator's own either way (linear springs, ``model="convex"``).
     model : {"convex", "true"}, default "convex"
         ``"true"``: eq. 8 with every limit with friction kept, the exact design of
         :mod:`~seadesign.design.true_model` at each ratio (linear springs; a direction-dependent gear
@@ -146,6 +150,12 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
         raise ValueError(f"gear_ratios must be positive, got {gear_ratios!r}")
     if model not in ("convex", "true"):
         raise ValueError(f"model must be 'convex' or 'true', got {model!r}")
+    if objective not in ("energy", "energy_frictionless"):
+        raise ValueError(f"objective must be 'energy' or 'energy_frictionless' in a gear sweep, got {objective!r}")
+    frictionless = objective == "energy_frictionless"
+    if frictionless and (model == "true" or as_int("segments", segments, minimum=1) != 1 or breakpoints_nm is not None):
+        raise ValueError("design_gear_ratios(objective='energy_frictionless') designs linear springs on the stand-in "
+                         "(model='convex', segments=1)")
     if model == "true":
         limits = dict(max_velocity_rad_per_s=max_velocity_rad_per_s, max_elongation_rad=max_elongation_rad,
                       max_torque_nm=max_torque_nm, max_voltage_v=max_voltage_v, max_current_a=max_current_a)
@@ -178,6 +188,7 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
     a1 = np.zeros(K)
     a0 = np.zeros(K)
     zs, ws = [], []
+    heat_a0 = np.zeros(K)  # eq. 9's Coulomb terms that do not depend on α: reported, and minimised unless frictionless
     names = ["min_compliance_rad_per_nm", "max_compliance_rad_per_nm"] + [c.name for c in cons]
     los = [np.full(K, lower), np.full(K, -np.inf)] + [np.full(K, -np.inf) for _ in cons]
     his = [np.full(K, np.inf), np.full(K, upper)] + [np.full(K, np.inf) for _ in cons]
@@ -196,12 +207,13 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
                                         float(tr.torque_nm @ qd) / actuator.gear_efficiency, dt, km2, bm * r * r)
         a2 += wt * s2
         a1 += wt * s1
-        a0 += wt * s0 + f * tr.n_samples * heat
+        a0 += wt * s0
+        heat_a0 += f * tr.n_samples * heat
         moving = td != 0
         if c_abs > 0:  # kinks where the motor rests, weights r·f·c_abs|τ̇_l| (eq. 7's slope is -r τ̇_l)
             zs.append(qd[moving] / td[moving])
             ws.append(f * c_abs * np.abs(td[moving]))
-            a0 += f * c_abs * np.abs(v.offset[~moving]).sum(axis=0)
+            heat_a0 += f * c_abs * np.abs(v.offset[~moving]).sum(axis=0)
         for k, con in enumerate(cons):
             if isinstance(con, ElongationLimit):
                 ext = max(abs(float(tr.torque_nm.min())), abs(float(tr.torque_nm.max())))
@@ -225,12 +237,13 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
     order = np.argsort(z, kind="stable")
     z, w = z[order], (np.concatenate(ws) if ws else np.zeros(0))[order]
     cum, cwz = np.concatenate(([0.0], np.cumsum(w))), np.concatenate(([0.0], np.cumsum(w * z)))
-    x = argmin_sorted_batch(a2, a1, z, cum, r, lo, np.maximum(lo, hi))
+    # the frictionless objective: the same quadratic without the kinks (μ_t = 0 in eq. 9's Coulomb terms)
+    x = argmin_sorted_batch(a2, a1, z, np.zeros_like(cum) if frictionless else cum, r, lo, np.maximum(lo, hi))
     x = np.where(feasible, x, np.nan)
     xf = np.where(feasible, x, 0.0)
     # Σ r w|x - z| from the cumulative sums: the kinks below x count x - z, the others z - x
     i = np.searchsorted(z, xf)
-    e9 = a2 * xf**2 + a1 * xf + a0 + r * (xf * (2.0 * cum[i] - cum[-1]) - (2.0 * cwz[i] - cwz[-1]))
+    e9 = a2 * xf**2 + a1 * xf + a0 + heat_a0 + r * (xf * (2.0 * cum[i] - cum[-1]) - (2.0 * cwz[i] - cwz[-1]))
     states = [(tr, wt, parts, xf, np.abs(xf) * max(abs(float(tr.torque_nm.min())), abs(float(tr.torque_nm.max()))))
               for tr, wt, parts in per_task]
     return _checked(states, cons, actuator, r, feasible, conflicts, x, e9, np.zeros(K, dtype=bool))
