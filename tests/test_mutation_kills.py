@@ -94,3 +94,110 @@ def test_motor_affine_per_ratio_kernels_when_no_split():
     parts = motor_affine(TR, act, gear_ratios=ratios)
     for k, g in enumerate(ratios):
         _check_parts(parts, act.replace(gear_ratio=g), column=k)
+
+
+# ---------------------------------------------------------------------------- thermal.py
+from scipy.linalg import expm  # noqa: E402
+
+from seadesign import thermal  # noqa: E402
+from seadesign.thermal import ABSOLUTE_ZERO_C, MODEL_CEILING_C, ThermalRunawayError  # noqa: E402
+
+THERM = sd.ThermalParams.table_i()
+T_ACT = sd.ActuatorParams.table_i()
+
+
+def _reference_step(i_a, h_s, x0, act=T_ACT, th=THERM):
+    """Eq. 6 with R(T) at a constant current over h, by scipy's matrix exponential of the augmented system."""
+    r0, a = act.resistance_ohm, th.copper_coefficient_per_k
+    A = np.array([[(i_a**2 * r0 * a - 1 / th.r_wh_k_per_w) / th.c_wa_j_per_k, 1 / (th.r_wh_k_per_w * th.c_wa_j_per_k)],
+                  [1 / (th.r_wh_k_per_w * th.c_ha_j_per_k),
+                   -(1 / th.r_wh_k_per_w + 1 / th.r_ha_k_per_w) / th.c_ha_j_per_k]])
+    b = np.array([i_a**2 * r0 / th.c_wa_j_per_k, 0.0])
+    M = np.zeros((3, 3))
+    M[:2, :2], M[:2, 2] = A * h_s, b * h_s
+    return (expm(M) @ np.array([*x0, 1.0]))[:2]
+
+
+def test_a_step_short_enough_for_the_series_branch():
+    """thermal.py: kills the _zoh_steps mutants of the |λh| < 1e-8 series h(1 + λh/2) (62 … 68): a 1 µs step."""
+    x0 = (3.0, 1.0)
+    for h in (1e-6, 1e-5):
+        res = thermal.winding_temperature([0.0, h], [4.0, 4.0], T_ACT, THERM, initial_winding_c=25.0 + x0[0],
+                                          initial_housing_c=25.0 + x0[1])
+        ref = _reference_step(4.0, h, x0)
+        np.testing.assert_allclose(res.winding_c[-1] - 25.0, ref[0], rtol=1e-13)
+        np.testing.assert_allclose(res.housing_c[-1] - 25.0, ref[1], rtol=1e-13)
+
+
+def test_runaway_is_caught_at_the_ceiling_by_the_winding():
+    """thermal.py: kills ``ceiling = MODEL_CEILING_C + ta`` (143) and the housing in place of the winding (156): a
+    current whose steady winding lies between the ceiling and the ceiling + 2 ambients, the housing below it."""
+    r_sum = THERM.r_wh_k_per_w + THERM.r_ha_k_per_w
+    rise = MODEL_CEILING_C + 20.0 - THERM.ambient_temperature_c  # steady winding 20 °C above the ceiling
+    # T_w - T_a = i² R (ΣR) / (1 - α i² R ΣR): solve for i²
+    i2 = rise / (T_ACT.resistance_ohm * r_sum * (1 + THERM.copper_coefficient_per_k * rise))
+    with pytest.raises(ThermalRunawayError, match=r"current_a up to [\d.]+ A over [\d.e+]+ s"):
+        thermal.winding_temperature_constant_current(float(np.sqrt(i2)), 1e6, T_ACT, THERM, n_points=201)
+
+
+def test_the_runaway_message_names_the_current_and_the_time():
+    """thermal.py: kills the runaway message's mutants (158, 166, 167, 168, 170): the peak current so far and the
+    time since the start, for a trace whose current rises."""
+    t = np.linspace(10.0, 10.0 + 2e5, 5)  # starts at 10 s: the elapsed time is t[k + 1] - t[0]
+    i = np.array([1.0, 50.0, 60.0, 60.0, 60.0])
+    with pytest.raises(ThermalRunawayError) as exc:
+        thermal.winding_temperature(t, i, T_ACT, THERM)
+    msg = str(exc.value)
+    steps = {f"{t[j + 1] - t[0]:.4g}": j for j in range(4)}  # the elapsed time at the end of each step
+    elapsed = msg.split(" A over ")[1].split(" s")[0]
+    assert elapsed in steps, msg
+    assert f"current_a up to {np.max(i[: steps[elapsed] + 1]):.4g} A over" in msg, msg
+
+
+def test_initial_temperatures_at_the_limits_are_accepted():
+    """thermal.py: kills ``<=`` absolute zero (63) and ``>=`` the ceiling (65): both limits are allowed values."""
+    for w, h in ((ABSOLUTE_ZERO_C, 25.0), (MODEL_CEILING_C, 25.0), (25.0, ABSOLUTE_ZERO_C)):
+        res = thermal.winding_temperature([0.0], [0.0], T_ACT, THERM, initial_winding_c=w, initial_housing_c=h)
+        assert res.winding_c[0] == w and res.housing_c[0] == h
+
+
+def test_a_non_increasing_time_is_named_at_its_sample():
+    """thermal.py: kills the index mutants of the message (42, 45, 46, 47): steps below 1 s before the bad one."""
+    with pytest.raises(ValueError, match=r"time_s must be strictly increasing; time_s\[2\]=[^,]*1\.0\W*, time_s\[3\]=[^,]*0\.8"):
+        thermal.winding_temperature([0.0, 0.5, 1.0, 0.8], [1.0] * 4, T_ACT, THERM)
+
+
+def test_the_thermal_records_and_arguments_are_named():
+    """thermal.py: kills the mutants of argument names and checks in the messages (_check_records 2, 3, 5, 6;
+    winding_temperature 2, 5, 8, 9, 10, 11, 17, 20, 21, 59; the constant-current and steady-state names)."""
+    cases = [
+        (lambda: thermal.winding_temperature([0.0, 1.0], [1.0, 1.0], None, THERM),
+         "actuator must be an ActuatorParams, got NoneType"),
+        (lambda: thermal.winding_temperature([0.0, 1.0], [1.0, 1.0], T_ACT, None),
+         "thermal must be a ThermalParams, got NoneType"),
+        (lambda: thermal.winding_temperature([], [], T_ACT, THERM), "time_s"),
+        (lambda: thermal.winding_temperature([0.0, 1e300], [1.0, 1.0], T_ACT, THERM), "time_s"),
+        (lambda: thermal.winding_temperature([0.0, 1.0], [1.0, 1e300], T_ACT, THERM), "current_a"),
+        (lambda: thermal.winding_temperature([0.0], [], T_ACT, THERM), "current_a"),
+        (lambda: thermal.winding_temperature([0.0], [1.0], T_ACT, THERM, initial_winding_c="hot"),
+         "initial_winding_c"),
+        (lambda: thermal.winding_temperature_constant_current(-1.0, 10.0, T_ACT, THERM), "current_rms_a"),
+        (lambda: thermal.winding_temperature_constant_current(float("nan"), 10.0, T_ACT, THERM), "current_rms_a"),
+        (lambda: thermal.winding_temperature_constant_current(1.0, 0.0, T_ACT, THERM), "duration_s"),
+        (lambda: thermal.winding_temperature_constant_current(1.0, float("inf"), T_ACT, THERM), "duration_s"),
+        (lambda: thermal.winding_temperature_constant_current(1.0, 10.0, T_ACT, THERM, n_points=1), "n_points"),
+        (lambda: thermal.winding_temperature_constant_current(1.0, 10.0, T_ACT, THERM, n_points=1.5), "n_points"),
+        (lambda: thermal.steady_state_temperature(-1.0, T_ACT, THERM), "current_a"),
+        (lambda: thermal.steady_state_temperature(float("nan"), T_ACT, THERM), "current_a"),
+        (lambda: thermal.steady_state_temperature(1e300, T_ACT, THERM), "current_a"),
+    ]
+    for call, name in cases:
+        with pytest.raises((TypeError, ValueError), match=name):
+            call()
+    with pytest.raises(ThermalRunawayError, match="where eq. 6 no longer models a motor"):
+        thermal.winding_temperature([0.0], [0.0], T_ACT, THERM, initial_winding_c=MODEL_CEILING_C + 1.0)
+
+
+def test_the_constant_current_default_samples():
+    """thermal.py: kills the default ``n_points=601`` mutant (the documented default)."""
+    assert thermal.winding_temperature_constant_current(1.0, 60.0, T_ACT, THERM).time_s.size == 601
