@@ -119,14 +119,14 @@ def _reference_step(i_a, h_s, x0, act=T_ACT, th=THERM):
 
 
 def test_a_step_short_enough_for_the_series_branch():
-    """thermal.py: kills the _zoh_steps mutants of the |λh| < 1e-8 series h(1 + λh/2) (62 … 68): a 1 µs step."""
-    x0 = (3.0, 1.0)
-    for h in (1e-6, 1e-5):
-        res = thermal.winding_temperature([0.0, h], [4.0, 4.0], T_ACT, THERM, initial_winding_c=25.0 + x0[0],
-                                          initial_housing_c=25.0 + x0[1])
-        ref = _reference_step(4.0, h, x0)
-        np.testing.assert_allclose(res.winding_c[-1] - 25.0, ref[0], rtol=1e-13)
-        np.testing.assert_allclose(res.housing_c[-1] - 25.0, ref[1], rtol=1e-13)
+    """thermal.py: kills the _zoh_steps mutants of the |λh| < 1e-8 series h(1 + λh/2) (62 … 68): steps of 0.1 and
+    1 µs (Table I's eigenvalues are -0.035 and -0.0019 1/s), from rest at a 0 °C ambient so that the step's own
+    rise (what the series computes) is the whole answer, not a round-off of 25 °C plus it."""
+    th = THERM.replace(ambient_temperature_c=0.0)
+    for h in (1e-7, 1e-6):
+        res = thermal.winding_temperature([0.0, h], [4.0, 4.0], T_ACT, th)
+        ref = _reference_step(4.0, h, (0.0, 0.0), th=th)
+        np.testing.assert_allclose(res.winding_c[-1], ref[0], rtol=1e-12)  # a mutant is off by ~λh ≈ 1e-9
 
 
 def test_runaway_is_caught_at_the_ceiling_by_the_winding():
@@ -171,10 +171,10 @@ def test_the_thermal_records_and_arguments_are_named():
     """thermal.py: kills the mutants of argument names and checks in the messages (_check_records 2, 3, 5, 6;
     winding_temperature 2, 5, 8, 9, 10, 11, 17, 20, 21, 59; the constant-current and steady-state names)."""
     cases = [
-        (lambda: thermal.winding_temperature([0.0, 1.0], [1.0, 1.0], None, THERM),
-         "actuator must be an ActuatorParams, got NoneType"),
-        (lambda: thermal.winding_temperature([0.0, 1.0], [1.0, 1.0], T_ACT, None),
-         "thermal must be a ThermalParams, got NoneType"),
+        (lambda: thermal.winding_temperature([0.0, 1.0], [1.0, 1.0], "x", THERM),
+         "actuator must be an ActuatorParams, got str"),
+        (lambda: thermal.winding_temperature([0.0, 1.0], [1.0, 1.0], T_ACT, "x"),
+         "thermal must be a ThermalParams, got str"),
         (lambda: thermal.winding_temperature([], [], T_ACT, THERM), "time_s"),
         (lambda: thermal.winding_temperature([0.0, 1e300], [1.0, 1.0], T_ACT, THERM), "time_s"),
         (lambda: thermal.winding_temperature([0.0, 1.0], [1.0, 1e300], T_ACT, THERM), "current_a"),
@@ -191,10 +191,10 @@ def test_the_thermal_records_and_arguments_are_named():
         (lambda: thermal.steady_state_temperature(float("nan"), T_ACT, THERM), "current_a"),
         (lambda: thermal.steady_state_temperature(1e300, T_ACT, THERM), "current_a"),
     ]
-    for call, name in cases:
-        with pytest.raises((TypeError, ValueError), match=name):
+    for call, name in cases:  # the name as a word (a mutant's "XXtime_sXX" contains "time_s")
+        with pytest.raises((TypeError, ValueError), match=rf"(?<![A-Za-z_]){name}(?![A-Za-z_])"):
             call()
-    with pytest.raises(ThermalRunawayError, match="where eq. 6 no longer models a motor"):
+    with pytest.raises(ThermalRunawayError, match="thermal runaway, where eq. 6 no longer models a motor$"):
         thermal.winding_temperature([0.0], [0.0], T_ACT, THERM, initial_winding_c=MODEL_CEILING_C + 1.0)
 
 
