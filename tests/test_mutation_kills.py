@@ -143,7 +143,7 @@ def test_runaway_is_caught_at_the_ceiling_by_the_winding():
 def test_the_runaway_message_names_the_current_and_the_time():
     """thermal.py: kills the runaway message's mutants (158, 166, 167, 168, 170): the peak current so far and the
     time since the start, for a trace whose current rises."""
-    t = np.linspace(10.0, 10.0 + 2e5, 5)  # starts at 10 s: the elapsed time is t[k + 1] - t[0]
+    t = np.linspace(1e5, 3e5, 5)  # starts at 1e5 s: the elapsed time is t[k + 1] - t[0], not t[k + 1] (+ t[0])
     i = np.array([1.0, 50.0, 60.0, 60.0, 60.0])
     with pytest.raises(ThermalRunawayError) as exc:
         thermal.winding_temperature(t, i, T_ACT, THERM)
