@@ -846,11 +846,17 @@ def test_design_table():
     for seg in (1, 4):
         for method in ("auto", "cvxpy"):
             for me in (1e-9, 1e-6, 1e-3, 0.01):
-                kw = dict(max_elongation_rad=me, segments=seg, method=method)
+                # a nonlinear spring's default floor (1e-6 rad/(N·m)) is lifted so that the rigid spring is allowed
+                kw = dict(max_elongation_rad=me, segments=seg, method=method,
+                          **({"min_compliance_rad_per_nm": 0.0} if seg > 1 else {}))
                 # feasible (the rigid spring meets any elongation bound): a refusal is refused-valid, not a pass
                 classify(m, f"design_spring(sin2, max_elongation_rad={me}, segments={seg}, method={method})",
                          design_spring, SIN2, ACT, **kw, valid=True,
                          check=design_check(SIN2, max_elongation_rad=me))
+            if seg > 1:  # with the default floor, an elongation bound below the floor's elongation is a named conflict
+                classify(m, f"design_spring(sin2, max_elongation_rad=1e-9, segments={seg}, method={method}, default floor)",
+                         design_spring, SIN2, ACT, max_elongation_rad=1e-9, segments=seg, method=method,
+                         names=("min_compliance_rad_per_nm", "max_elongation_rad"), check=REFUSE)
             kw = dict(max_velocity_rad_per_s=True, max_elongation_rad=math.radians(15), max_torque_nm=True,
                       max_voltage_v=True, segments=seg, method=method)
             classify(m, f"design_spring(sin4, all bounds, segments={seg}, method={method})", design_spring, SIN4, ACT,
