@@ -56,7 +56,7 @@ Checks
     Every feasible optimum is re-evaluated on every sample (peaks at the compliance found) and refused
     beyond ``FEASIBILITY_RTOL``; the top candidates and the Pareto points are designed again one by one
     with :func:`~seadesign.design.design_spring` and the same limits (eq. 9 must agree), and their eq. 8
-    energy with friction (``energy_exact_j`` of :class:`~seadesign.design.SpringDesign`) and the limits with
+    energy with friction (:attr:`~seadesign.design.SpringDesign.energy_exact_j`) and the limits with
     Coulomb friction kept (:func:`seadesign.model.motor_torque_nm`, ``motor_velocity``, voltage) are reported
     beside eq. 9; the ``top`` lowest-energy of them also get the true-model design.
 """
