@@ -266,3 +266,33 @@ def test_the_ratio_bound_is_refused_by_the_exact_methods():
     for bad in (0.5, float("nan"), "2", None):
         with pytest.raises((TypeError, ValueError), match="max_stiffness_ratio"):
             StiffnessRatioLimit(bad)
+
+
+def test_max_stiffness_ratio_keyword_of_design_spring():
+    """design_spring(max_stiffness_ratio=ρ): ρ = 1 is the linear optimum, ρ = 1.3 holds every neighbour ratio and
+    costs between the linear and the free nonlinear optimum; a linear spring meets any ρ; ρ < 1 is refused by name."""
+    import math
+
+    import numpy as np
+
+    import seadesign as sd
+    from seadesign import data
+    from seadesign.design import design_spring
+
+    tr, act = data.gait("walk_Winter", "ankle", 70.0), sd.ActuatorParams.table_i()
+    lim = dict(max_elongation_rad=math.radians(15), max_velocity_rad_per_s=True)
+    lin = design_spring(tr, act, **lim)
+    free = design_spring(tr, act, segments=6, **lim)
+    one = design_spring(tr, act, segments=6, max_stiffness_ratio=1.0, **lim)
+    mid = design_spring(tr, act, segments=6, max_stiffness_ratio=1.3, **lim)
+    c = free.spring.compliances_rad_per_nm
+    assert np.max(np.maximum(c[1:] / c[:-1], c[:-1] / c[1:])) > 1.3  # the free spring breaks the bound: it binds
+    c = mid.spring.compliances_rad_per_nm
+    assert np.max(np.maximum(c[1:] / c[:-1], c[:-1] / c[1:])) <= 1.3 * (1 + 1e-6)
+    assert one.objective_value == pytest.approx(lin.objective_value, rel=1e-7)
+    assert free.objective_value - 1e-9 <= mid.objective_value <= lin.objective_value + 1e-9
+    assert design_spring(tr, act, max_stiffness_ratio=2.0).objective_value == design_spring(tr, act).objective_value
+    with pytest.raises(ValueError, match="max_stiffness_ratio"):
+        design_spring(tr, act, segments=6, max_stiffness_ratio=0.5)
+    with pytest.raises(ValueError, match="max_stiffness_ratio"):
+        design_spring(tr, act, max_stiffness_ratio=float("nan"))

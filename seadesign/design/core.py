@@ -21,7 +21,7 @@ import numpy as np
 from .._checks import as_float, as_int, as_nonnegative, as_positive
 from ..parameters import ActuatorParams
 from ..springs import LinearSpring, as_spring
-from .constraints import ElongationLimit, PowerBound, TorqueLimit, VelocityLimit, VoltageLimit
+from .constraints import ElongationLimit, PowerBound, StiffnessRatioLimit, TorqueLimit, VelocityLimit, VoltageLimit
 from .drive_limits import CurrentLimit, InductiveVoltageLimit, RmsCurrentLimit, winding_temperature_limit
 from .objectives import parse_objective
 from .problem import DesignProblem, as_tasks, compliance_bounds, normalised, resolve_breakpoints
@@ -89,6 +89,7 @@ CONSTRAINT_KEYWORDS = {
     "max_current_a": _current,
     "max_rms_current_a": _rms_current,
     "max_winding_temperature_c": _temperature,
+    "max_stiffness_ratio": lambda act, v: StiffnessRatioLimit(v),
 }
 _MODIFIERS = {"max_velocity_rad_per_s": "velocity_norm", "max_power_w": "power_bound_beta",
               "max_voltage_v": "winding_inductance_h", "max_winding_temperature_c": "thermal"}
@@ -172,6 +173,7 @@ def design_spring(
     max_winding_temperature_c: float | None = None,
     thermal=None,
     winding_inductance_h: float | None = None,
+    max_stiffness_ratio: float | None = None,
     min_compliance_rad_per_nm: float | None = None,
     max_compliance_rad_per_nm: float | None = None,
     compliance_tolerance: float = 0.0,
@@ -253,6 +255,10 @@ def design_spring(
         With ``max_voltage_v``: include :math:`L\\,di_m/dt` in the supply voltage [H], by a
         spectral derivative of the periodic current
         (:class:`~seadesign.design.drive_limits.InductiveVoltageLimit`).
+    max_stiffness_ratio : float, optional
+        A nonlinear spring's stiffness may change by at most this factor :math:`\\rho \\ge 1` between
+        neighbouring segments (:class:`~seadesign.design.constraints.StiffnessRatioLimit`, linear
+        in the compliances; stated by the CVXPY program). Every linear spring meets it.
     min_compliance_rad_per_nm, max_compliance_rad_per_nm : float, optional
         Bounds on every compliance [rad/(N·m)]. The lower one by default (None): 0 for a linear
         spring, ``NONLINEAR_MIN_COMPLIANCE_RAD_PER_NM`` (1e-6, a stiffness of 1e6 N·m/rad) for a
@@ -348,7 +354,11 @@ def design_spring(
                              max_voltage_v=max_voltage_v, max_power_w=max_power_w, power_bound_beta=power_bound_beta,
                              max_current_a=max_current_a, max_rms_current_a=max_rms_current_a,
                              max_winding_temperature_c=max_winding_temperature_c, thermal=thermal,
-                             winding_inductance_h=winding_inductance_h)
+                             winding_inductance_h=winding_inductance_h,
+                             # every linear spring meets a neighbour-stiffness bound (it is checked all the same)
+                             max_stiffness_ratio=max_stiffness_ratio if segments > 1 else None)
+    if max_stiffness_ratio is not None and segments == 1:
+        StiffnessRatioLimit(max_stiffness_ratio)  # checked (a number >= 1) though a linear spring meets it
     from ..plausibility import check_limits
 
     check_limits(actuator, max_elongation_rad=max_elongation_rad, max_velocity_rad_per_s=max_velocity_rad_per_s,
