@@ -454,7 +454,7 @@ class ContinuousDesign(SpringDesign):
 
     @cached_property
     def per_task(self) -> list:
-        """As :attr:`~seadesign.design.report.SpringDesign.per_task`, with eq. 9 evaluated with the :math:`\\alpha'` term."""
+        """As :attr:`~seadesign.design.SpringDesign.per_task`, with eq. 9 evaluated with the :math:`\\alpha'` term."""
         rows = SpringDesign.per_task.func(self)
         for row, t in zip(rows, self._tasks):
             row["energy_convex_j"] = energy_convex_slope(t.trajectory, t.actuator or self._actuator, self.spring)
