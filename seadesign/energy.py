@@ -12,10 +12,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._checks import MAX_MAGNITUDE, as_array, as_bool, as_float, as_positive, same_length
-from .model import (_check, _coulomb_level, _real, compliance_samples, coulomb_level_nm, electrical_power_w, electrical_power_w_kernel, eq1_torque_nm,
+from .model import (_check, _coulomb_level, _eq1, _eq7, _real, compliance_samples, coulomb_level_nm, electrical_power_w, electrical_power_w_kernel, eq1_torque_nm,
                     eq7_motor_velocity, motor_acceleration, motor_affine, motor_current_a, motor_velocity_rad_per_s,
                     standstill_threshold_rad_per_s, velocity_sign)
 from .parameters import ActuatorParams
+from .springs import as_spring
 from .trajectories import LoadTrajectory
 
 __all__ = [
@@ -26,6 +27,7 @@ __all__ = [
     "energy_convex",
     "energy_no_regen",
     "inductive_power_w",
+    "energy_convex_slope",
     "energy_frictionless",
     "approximation_gap",
     "electrical_energy_per_cycle",
@@ -401,11 +403,49 @@ def energy_convex(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> flo
     _check(traj, actuator)
     _warn_if_open(traj, "energy_convex")
     if hasattr(spring, "compliance_slope_at"):  # continuous compliance: its α'(τ)τ̇² term kept, as in eqs. 7 and 8
-        from .design.continuous import energy_convex_slope
-
         return energy_convex_slope(traj, actuator, spring)
     c = energy_coefficients(traj, actuator)
     return float(c.dt_s * np.sum(eq9_per_sample(c, compliance_samples(traj, spring))))
+
+
+def _shifted(coef: EnergyCoefficients, shift) -> EnergyCoefficients:
+    """The coefficients with :math:`\\gamma_2` moved by the :math:`\\alpha'` torque of each sample."""
+    fields = dict(coef.__dict__)
+    fields["gamma2"] = coef.gamma2 + shift
+    return EnergyCoefficients._trusted(**fields)
+
+
+def energy_convex_slope(traj, actuator, spring) -> float:
+    r"""Eq. 9 with the :math:`\alpha'` term kept, for a spring with continuous compliance [J].
+
+    Parameters
+    ----------
+    traj : LoadTrajectory
+        The load.
+    actuator : ActuatorParams
+        Motor and transmission.
+    spring : ContinuousSpring, LinearSpring or float
+        The spring (a linear one has :math:`\alpha' = 0`: this is then :func:`~seadesign.energy.energy_convex`).
+
+    Notes
+    -----
+    :func:`~seadesign.energy.eq9_per_sample` with :math:`\gamma_{2,i}` moved by
+    :math:`-I_m r\alpha'(\tau_{l,i})\dot\tau_{l,i}^2` (eq. 1 of the acceleration term), so that
+    :math:`\gamma_{1i}\alpha_i + \gamma_{2i}` is the friction-free motor torque with the term kept.
+    :func:`~seadesign.energy.energy_convex` hands a spring with continuous compliance to this
+    function; for the other springs it evaluates eq. 9 as printed (a piecewise-constant compliance
+    has no finite :math:`\alpha'`).
+    """
+    _check(traj, actuator)
+    sp = as_spring(spring)
+    coef = energy_coefficients(traj, actuator)
+    alpha = compliance_samples(traj, sp)
+    slope = getattr(sp, "compliance_slope_at", None)
+    if slope is not None:
+        r = actuator.gear_ratio
+        acc = _eq7(0.0, traj.torque_rate_nm_per_s ** 2, slope(traj.torque_nm), r)
+        coef = _shifted(coef, _eq1(acc, 0.0, 0.0, actuator, 0.0, False, r))
+    return float(coef.dt_s * np.sum(eq9_per_sample(coef, alpha)))
 
 
 def energy_frictionless(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> float:

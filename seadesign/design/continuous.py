@@ -19,7 +19,7 @@ neighbouring knots). Eq. 9's periodic terms still vanish: :math:`q_m` is smooth 
 term and hands it to Clarabel directly (as :mod:`~seadesign.design.qp` does for eq. 10's spring); the
 quadratic's coefficients come from :func:`~seadesign.energy.eq9_quadratic_sums` (eq. 9 written once)
 with a matrix inner product. The design is then evaluated by the model's kernels
-(:func:`energy_convex_slope` and :mod:`seadesign.model`, which keep the :math:`\alpha'` term) and
+(:func:`~seadesign.energy.energy_convex_slope` and :mod:`seadesign.model`, which keep the :math:`\alpha'` term) and
 checked against every limit before it is returned.
 
 **What it covers** (``COVERS``): ``objective="energy"``, one or several tasks (``aggregate="sum"``,
@@ -40,8 +40,9 @@ from functools import cached_property
 import numpy as np
 
 from ..affine import motor_affine
-from ..energy import EnergyCoefficients, coefficients_from_affine, eq9_per_sample, eq9_quadratic_sums
-from ..model import _eq1, _eq5, _eq7, compliance_samples
+from ..energy import (EnergyCoefficients, coefficients_from_affine, energy_convex_slope, eq9_per_sample,  # noqa: F401
+                      eq9_quadratic_sums)  # energy_convex_slope: eq. 9 with the α' term, re-exported here
+from ..model import _eq1, _eq5, _eq7
 from ..springs_continuous import ContinuousSpring, _hat, _hat_slope, _knots, _primitive
 from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLimit
 from .continuous_kkt import kkt_optimum as _kkt_optimum
@@ -49,7 +50,7 @@ from .drive_limits import CurrentLimit
 from .errors import InfeasibleDesignError, SolverError
 from .report import FEASIBILITY_RTOL, SpringDesign
 
-__all__ = ["COVERS", "covers", "knots_for", "KnotRows", "energy_convex_slope", "standin_limits", "solve_standin",
+__all__ = ["COVERS", "covers", "knots_for", "KnotRows", "standin_limits", "solve_standin",
            "ContinuousDesign", "spring_of", "covers_request", "run_standin", "run_true"]
 
 #: The limits the stand-in design covers (friction neglected, as in the paper's method).
@@ -187,48 +188,6 @@ class KnotRows:
 
         return eq9_quadratic_sums(dot, self.torque[1], self.torque[0], c.load_velocity, -self.velocity[1] / r,
                                   float(np.sum(c.load_power_w)), c.dt_s, c.km2, c.viscous_weight)
-
-
-def _shifted(coef: EnergyCoefficients, shift) -> EnergyCoefficients:
-    """The coefficients with :math:`\\gamma_2` moved by the :math:`\\alpha'` torque of each sample."""
-    fields = dict(coef.__dict__)
-    fields["gamma2"] = coef.gamma2 + shift
-    return EnergyCoefficients._trusted(**fields)
-
-
-def energy_convex_slope(traj, actuator, spring) -> float:
-    r"""Eq. 9 with the :math:`\alpha'` term kept, for a spring with continuous compliance [J].
-
-    Parameters
-    ----------
-    traj : LoadTrajectory
-        The load.
-    actuator : ActuatorParams
-        Motor and transmission.
-    spring : ContinuousSpring, LinearSpring or float
-        The spring (a linear one has :math:`\alpha' = 0`: this is then :func:`~seadesign.energy.energy_convex`).
-
-    Notes
-    -----
-    :func:`~seadesign.energy.eq9_per_sample` with :math:`\gamma_{2,i}` moved by
-    :math:`-I_m r\alpha'(\tau_{l,i})\dot\tau_{l,i}^2` (eq. 1 of the acceleration term), so that
-    :math:`\gamma_{1i}\alpha_i + \gamma_{2i}` is the friction-free motor torque with the term kept.
-    :func:`~seadesign.energy.energy_convex` hands a spring with continuous compliance to this
-    function; for the other springs it evaluates eq. 9 as printed (a piecewise-constant compliance
-    has no finite :math:`\alpha'`).
-    """
-    from ..energy import energy_coefficients
-    from ..springs import as_spring
-
-    sp = as_spring(spring)
-    coef = energy_coefficients(traj, actuator)
-    alpha = compliance_samples(traj, sp)
-    slope = getattr(sp, "compliance_slope_at", None)
-    if slope is not None:
-        r = actuator.gear_ratio
-        acc = _eq7(0.0, traj.torque_rate_nm_per_s ** 2, slope(traj.torque_nm), r)
-        coef = _shifted(coef, _eq1(acc, 0.0, 0.0, actuator, 0.0, False, r))
-    return float(coef.dt_s * np.sum(eq9_per_sample(coef, alpha)))
 
 
 def standin_limits(tasks, actuator, constraints, spring) -> dict:
@@ -427,7 +386,7 @@ def solve_standin(tasks, actuator, constraints, knots, lower, upper):
 class ContinuousDesign(SpringDesign):
     """A :class:`~seadesign.design.report.SpringDesign` of a :class:`~seadesign.springs_continuous.ContinuousSpring`.
 
-    Its ``energy_convex_j`` is eq. 9 with the :math:`\\alpha'` term kept (:func:`energy_convex_slope`),
+    Its ``energy_convex_j`` is eq. 9 with the :math:`\\alpha'` term kept (:func:`~seadesign.energy.energy_convex_slope`),
     its ``energy_exact_j`` eq. 8 with the term (the model's kernels keep it), and it says what is known
     of its optimality.
 
