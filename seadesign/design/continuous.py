@@ -48,6 +48,7 @@ from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLim
 from .continuous_kkt import kkt_optimum as _kkt_optimum
 from .drive_limits import CurrentLimit
 from .errors import InfeasibleDesignError, SolverError
+from .qp import clarabel_qp
 from .report import FEASIBILITY_RTOL, SpringDesign
 
 __all__ = ["COVERS", "covers", "knots_for", "KnotRows", "standin_limits", "solve_standin",
@@ -58,8 +59,6 @@ COVERS = (VelocityLimit, ElongationLimit, TorqueLimit, CurrentLimit, VoltageLimi
 
 #: The name of the direct QP path.
 SOLVER_QP = "CLARABEL (continuous QP)"
-#: Clarabel's gap and feasibility tolerances (of the normalised QP).
-_TOL = 1e-11
 
 _ARGUMENT = {"RmsCurrentLimit": "max_rms_current_a", "WindingTemperatureLimit": "max_winding_temperature_c",
              "PowerBound": "max_power_w", "InductiveVoltageLimit": "winding_inductance_h"}
@@ -291,7 +290,6 @@ def solve_standin(tasks, actuator, constraints, knots, lower, upper):
     InfeasibleDesignError
         No knot values meet the limits.
     """
-    import clarabel
     from scipy import sparse
 
     K = knots.size
@@ -364,20 +362,14 @@ def solve_standin(tasks, actuator, constraints, knots, lower, upper):
         h.append(np.full(K, upper / scale))
     A = sparse.vstack(G, format="csc")
     b = np.concatenate(h)
-    settings = clarabel.DefaultSettings()
-    settings.verbose = False
-    settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = _TOL
-    t0 = time.perf_counter()
-    sol = clarabel.DefaultSolver(P, q, A, b, [clarabel.NonnegativeConeT(A.shape[0])], settings).solve()
-    elapsed = time.perf_counter() - t0
-    status = str(sol.status)
+    x, status, elapsed = clarabel_qp(P, q, A, b)
     if "Infeasible" in status:
         names = [con.name for con in constraints]
         raise InfeasibleDesignError("no continuous-compliance spring meets every limit (stand-in, friction "
                                     "neglected): " + ", ".join(names), names)
     if status not in ("Solved", "AlmostSolved"):
         raise SolverError(f"Clarabel returned status {status!r} on the continuous-compliance QP", status)
-    c = np.asarray(sol.x[:K], dtype=float) * scale
+    c = np.asarray(x[:K], dtype=float) * scale
     c = np.clip(c, lower, math.inf if upper is None else upper)
     value = float(c @ A2 @ c + a1 @ c + a0 + np.sum(abs_w * np.abs(abs_o + abs_m @ c)))
     return c, value, rows, elapsed, SOLVER_QP

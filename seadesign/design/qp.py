@@ -39,6 +39,40 @@ SOLVER_NAME = "CLARABEL (direct QP)"
 _TOL = 1e-11
 
 
+def clarabel_qp(P, q, A, b, refine: bool = True):
+    """Clarabel on ``min ½xᵀPx + qᵀx`` s.t. ``A x <= b``, at the package's tight tolerances.
+
+    Clarabel's default gaps (1e-8) are relative to the normalised QP, whose constant parts can dwarf
+    an energy that nearly cancels: such a design stopped 8.5e-6 (relative) above the optimum (found by
+    ``tests/test_separable.py``). Tighter gaps (``_TOL``) cost an iteration or two.
+
+    Parameters
+    ----------
+    P, q, A, b
+        The QP (``P``, ``A`` sparse CSC).
+    refine : bool, default True
+        Clarabel's iterative refinement (off where the caller checks and polishes the point).
+
+    Returns
+    -------
+    x : sequence of float
+        The solver's point.
+    status : str
+        Clarabel's status.
+    elapsed_s : float
+        Solve time [s].
+    """
+    import clarabel
+
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    settings.iterative_refinement_enable = bool(refine)
+    settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = _TOL
+    t0 = time.perf_counter()
+    sol = clarabel.DefaultSolver(P, q, A, b, [clarabel.NonnegativeConeT(A.shape[0])], settings).solve()
+    return sol.x, str(sol.status), time.perf_counter() - t0
+
+
 def applies(problem, objective, constraints) -> bool:
     """Whether the direct QP states the problem: a nonlinear spring, eq. 9, ``aggregate="sum"``, peak limits.
 
@@ -76,7 +110,6 @@ def solve_once(problem, objective, constraints, lower, upper):
     tuple or None
         None when Clarabel finds the QP infeasible (or the box is empty).
     """
-    import clarabel
     from scipy import sparse
 
     from .errors import InfeasibleDesignError
@@ -147,22 +180,12 @@ def solve_once(problem, objective, constraints, lower, upper):
     P = sparse.csc_matrix((diag, (np.arange(2 * m), np.arange(2 * m))), shape=(2 * m, 2 * m))
     q = np.concatenate([a1 * scale, np.ones(m)]) / size
 
-    settings = clarabel.DefaultSettings()
-    settings.verbose = False
-    settings.iterative_refinement_enable = False  # the point is checked and polished by the caller
-    # Clarabel's default gaps (1e-8) are relative to the normalised QP, whose constant parts can dwarf an
-    # energy that nearly cancels: such a design stopped 8.5e-6 (relative) above the optimum (found by
-    # tests/test_separable.py). Tighter gaps cost an iteration or two
-    settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = _TOL
-    t0 = time.perf_counter()
-    sol = clarabel.DefaultSolver(P, q, A, b, [clarabel.NonnegativeConeT(A.shape[0])], settings).solve()
-    elapsed = time.perf_counter() - t0
-    status = str(sol.status)
+    x, status, elapsed = clarabel_qp(P, q, A, b, refine=False)  # the point is checked and polished by the caller
     if "Infeasible" in status:
         return None
     if status not in ("Solved", "AlmostSolved"):
         from .errors import SolverError
 
         raise SolverError(f"Clarabel returned status {status!r} on the direct QP", status)
-    alpha = np.clip(np.asarray(sol.x[:m], dtype=float) * scale, lo, hi)
+    alpha = np.clip(np.asarray(x[:m], dtype=float) * scale, lo, hi)
     return alpha, SOLVER_NAME, "optimal" if status == "Solved" else "optimal_inaccurate", elapsed
