@@ -262,6 +262,9 @@ def rise_text(rise_k: float) -> str:
 #: The assumptions a designing chapter may set, the paper's value of each (None: the paper sets none).
 _ASSUMPTIONS = (
     ("actuator_preset", "actuator", "Table I", lambda v: "Table I" if v == "table_i" else str(v)),
+    ("model", "designed on", "eq. 9, limits with friction neglected",
+     lambda v: "eq. 8, every limit with friction kept (true model)" if v == "true"
+     else "eq. 9, limits with friction neglected (the paper's stand-in)"),
     ("gear_ratio", "gear ratio r [-]", "50", lambda v: f"{v:g}"),
     ("body_mass_kg", "body mass [kg]", "– (bench load)", lambda v: f"{v:g}"),
     ("joint", "joint (mix, variation, gear ratio)", "– (bench)", str),
