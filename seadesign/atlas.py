@@ -82,9 +82,9 @@ def paper_limits(max_elongation_deg: float = 15.0) -> dict:
     return dict(max_velocity_rad_per_s=True, max_elongation_rad=math.radians(d), max_voltage_v=True)
 
 
-def load_tasks(names=None, joints=("knee", "ankle"), body_mass_kg: float = 70.0, derivatives: str = "published",
-               extra_csv=None) -> dict:
-    """Committed gait trajectories as ``{(name, joint): LoadTrajectory}``.
+def load_tasks(names=None, joints=("knee", "ankle"), body_mass_kg: float = 70.0, derivatives: str = "default",
+               extra_csv=None, max_harmonic: int | None = None) -> dict:
+    """Committed gait trajectories as ``{(name, joint): LoadTrajectory}``, each read as :func:`seadesign.data.gait` reads it.
 
     Parameters
     ----------
@@ -93,12 +93,16 @@ def load_tasks(names=None, joints=("knee", "ankle"), body_mass_kg: float = 70.0,
     joints : sequence of {"knee", "ankle"}
     body_mass_kg : float, default 70
         Body mass that scales the torques [kg].
-    derivatives : {"published", "spectral"}
-        As in :func:`seadesign.data.gait_trajectory`; the spectral route's
-        :class:`~seadesign.trajectories.OpenCycleWarning` is silenced (the
-        gaps are reported by :func:`derivative_comparison`).
+    derivatives : {"default", "periodic", "published", "spectral"}
+        As in :func:`seadesign.data.gait`: by default a cycle is read by its 10-harmonic periodic
+        fit and a transfer (sit-to-stand) with its published derivatives. The spectral route's
+        :class:`~seadesign.trajectories.OpenCycleWarning` is silenced (the gaps are reported by
+        :func:`derivative_comparison`).
     extra_csv : path, optional
-        A user's own CSV in the same layout, added under its file stem.
+        A user's own CSV in the same layout, added under its file stem. ``"default"`` and
+        ``"periodic"`` read it as a cycle (the 10-harmonic fit, or ``max_harmonic``).
+    max_harmonic : int, optional
+        Harmonics of the fit [-], as in :func:`seadesign.data.gait`.
     """
     names = _data.gait_names() if names is None else _str_sequence("names", names)
     joints = _str_sequence("joints", joints)
@@ -107,15 +111,17 @@ def load_tasks(names=None, joints=("knee", "ankle"), body_mass_kg: float = 70.0,
         warnings.simplefilter("ignore", OpenCycleWarning)
         for n in names:
             for j in joints:
-                out[(n, j)] = _data.gait(n, j, body_mass_kg, derivatives=derivatives)
+                out[(n, j)] = _data.gait(n, j, body_mass_kg, derivatives=derivatives, max_harmonic=max_harmonic)
         if extra_csv is not None:
             from pathlib import Path
 
             stem = Path(extra_csv).stem
             if stem in names:
                 raise ValueError(f"extra_csv {str(extra_csv)!r} has the same name as a committed trajectory ({stem!r})")
+            own = "periodic" if derivatives in ("default", "periodic") else derivatives  # a user's file: a cycle
             for j in joints:
-                out[(stem, j)] = _data.gait_trajectory(extra_csv, j, body_mass_kg, derivatives=derivatives)
+                out[(stem, j)] = _data.gait_trajectory(extra_csv, j, body_mass_kg, derivatives=own,
+                                                       max_harmonic=max_harmonic)
     return out
 
 
@@ -404,7 +410,7 @@ def atlas_table(atlas: pd.DataFrame) -> pd.DataFrame:
 
 
 def derivative_comparison(published: dict, spectral: dict, actuator: ActuatorParams,
-                          closure_tolerance: float = 0.01) -> pd.DataFrame:
+                          closure_tolerance: float = 0.01, model: str = "convex") -> pd.DataFrame:
     """Unconstrained optimum from the published derivative columns against the spectral re-differentiation.
 
     Parameters
@@ -416,6 +422,9 @@ def derivative_comparison(published: dict, spectral: dict, actuator: ActuatorPar
     closure_tolerance : float, default 0.01
         The gap above which the spectral route closed the cycle by removing a
         linear drift (the loader's default) [-].
+    model : {"convex", "true"}, default "convex"
+        The model of both unconstrained optima (:func:`~seadesign.design.design_spring`'s
+        ``model``): eq. 9, the paper's, or eq. 8 with the Coulomb sign kept.
 
     Returns
     -------
@@ -439,7 +448,7 @@ def derivative_comparison(published: dict, spectral: dict, actuator: ActuatorPar
     rows = []
     for key, p in published.items():
         s = spectral[key]
-        dp, ds = design_spring(p, actuator), design_spring(s, actuator)
+        dp, ds = design_spring(p, actuator, model=model), design_spring(s, actuator, model=model)
         ap, as_ = dp.spring.compliance_rad_per_nm, ds.spring.compliance_rad_per_nm
         gq, gt = cycle_gap(p.position_rad), cycle_gap(p.torque_nm)
         rate_rms_diff = float(np.sqrt(np.mean((s.torque_rate_nm_per_s - p.torque_rate_nm_per_s) ** 2)))
@@ -449,7 +458,7 @@ def derivative_comparison(published: dict, spectral: dict, actuator: ActuatorPar
         residue = approximation_gap(p, actuator, dp.spring)["periodic_terms"]
         opened = [f"{what} {100 * g:.1f} %" for what, g in (("position", gq), ("torque", gt)) if g > tol]
         if opened:
-            reason = (f"open cycle ({', '.join(opened)} of range): the spectral route removes a linear drift; "
+            reason = (f"open cycle ({', '.join(opened)} of range): the re-differentiation removes a linear drift; "
                       f"eq. 9 on the published cycle drops {residue:+.2f} J of non-vanishing periodic terms")
         else:
             reason = f"closed cycle: finite vs FFT derivatives (torque rate {100 * rate_diff:.0f} % RMS apart)"

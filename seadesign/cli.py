@@ -68,7 +68,7 @@ def _tasks(p):
     for name, w in zip(names, weights):
         if csv is not None and name == csv.stem and name not in gait_names():
             try:
-                tr = gait_trajectory(csv, p.joint, p.body_mass_kg)
+                tr = gait_trajectory(csv, p.joint, p.body_mass_kg, derivatives="periodic")  # read as a cycle
             except (TypeError, ValueError) as exc:
                 raise ValueError(f"parameter gait_csv: {exc}") from None
         else:

@@ -21,6 +21,7 @@ import hashlib
 import importlib
 import importlib.util
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -452,9 +453,17 @@ def gait_names() -> list[str]:
     return list(load_gait_manifest()["files"])
 
 
-def gait(name: str, joint: str = "knee", body_mass_kg: float = 70.0, derivatives: str = "published",
+def gait(name: str, joint: str = "knee", body_mass_kg: float = 70.0, derivatives: str = "default",
          allow_open: bool = True, verify: bool = True, max_harmonic: int | None = None) -> LoadTrajectory:
-    """One committed public gait trajectory by name and joint, scaled by a body mass.
+    """One committed public gait trajectory by name and joint, scaled by a body mass, read as what it is.
+
+    A cyclic activity (walking, running, stairs) is read *periodically* by default: its position
+    and torque are re-differentiated over one cycle with a 10-harmonic Fourier fit, which closes
+    the slightly open published cycle, so that eq. 9's dropped boundary terms vanish as the paper
+    assumes and eq. 8 counts no change of stored energy as work (:mod:`seadesign.cycles`). A
+    transfer (sit-to-stand) does not return to its start and is read with its published
+    derivatives. The published derivatives of a cycle are one argument away
+    (``derivatives="published"``).
 
     Parameters
     ----------
@@ -464,14 +473,20 @@ def gait(name: str, joint: str = "knee", body_mass_kg: float = 70.0, derivatives
     joint : {"knee", "ankle"}
     body_mass_kg : float, default 70
         Multiplies the mass-normalised torques [kg].
-    derivatives : {"published", "spectral"}
-        As in :func:`gait_trajectory`.
+    derivatives : {"default", "periodic", "published", "spectral"}
+        ``"default"``: ``"periodic"`` for a cycle, ``"published"`` for a transfer
+        (:func:`seadesign.cycles.activity_kind`). ``"periodic"``: the 10-harmonic Fourier fit
+        (``"spectral"`` with ``max_harmonic=10``; the fit closes the cycle on purpose, so no
+        :class:`~seadesign.trajectories.OpenCycleWarning`; refused for a transfer).
+        ``"published"`` and ``"spectral"`` (every harmonic, or ``max_harmonic``): as in
+        :func:`gait_trajectory`.
     allow_open : bool, default True
-        As in :func:`gait_trajectory`.
+        As in :func:`gait_trajectory` (``False`` refuses an open cycle, also with the periodic reading).
     verify : bool, default True
         Check the file's SHA-256 against ``data/gait/manifest.json``.
     max_harmonic : int, optional
-        As in :func:`gait_trajectory`.
+        Harmonics of the fit [-]: with ``"spectral"``, or with ``"default"`` and
+        ``"periodic"`` on a cycle in place of 10 (refused with a published reading).
 
     Raises
     ------
@@ -493,8 +508,19 @@ def gait(name: str, joint: str = "knee", body_mass_kg: float = 70.0, derivatives
         if got != entry["sha256"]:
             raise GaitDataError(f"{entry['file']} was modified: SHA-256 {got} differs from the manifest's "
                                 f"{entry['sha256']}; restore it from SOURCE.md's repository and commit")
+    if derivatives not in ("default", "periodic", "published", "spectral"):
+        raise ValueError(f"derivatives must be 'default', 'periodic', 'published' or 'spectral', got {derivatives!r}")
+    label = f"{name} {joint} ({as_positive('body_mass_kg', body_mass_kg):g} kg)"
+    if derivatives in ("default", "periodic"):
+        from .cycles import reading_options
+
+        reading = reading_options(name, "default" if derivatives == "default" else "periodic")["derivatives"]
+        if reading == "published" and max_harmonic is not None:  # a transfer, read as published
+            raise ValueError(f"max_harmonic={max_harmonic!r} needs a Fourier fit; {name!r} is a transfer, read "
+                             "with its published derivatives (derivatives='default')")
+        derivatives = "published" if reading == "published" else "periodic"
     return gait_trajectory(path, joint, body_mass_kg, derivatives=derivatives, allow_open=allow_open,
-                           max_harmonic=max_harmonic, label=f"{name} {joint} ({as_positive('body_mass_kg', body_mass_kg):g} kg)")
+                           max_harmonic=max_harmonic, label=label)
 
 
 def gait_trajectory(path, joint: str = "knee", body_mass_kg: float = 70.0, derivatives: str = "published",
@@ -513,13 +539,17 @@ def gait_trajectory(path, joint: str = "knee", body_mass_kg: float = 70.0, deriv
     joint : {"knee", "ankle"}
     body_mass_kg : float, default 70
         Multiplies the mass-normalised torques [kg].
-    derivatives : {"published", "spectral"}
-        ``"published"`` (default) uses the file's velocity, acceleration and
-        torque-derivative columns as released by their authors;
-        ``"spectral"`` re-differentiates position and torque over one cycle
-        with the FFT (consistent with eq. 9's periodicity; a cycle whose end
-        misses its start by more than 1 % of its range is closed by removing
-        a linear drift, with an :class:`~seadesign.trajectories.OpenCycleWarning`).
+    derivatives : {"published", "periodic", "spectral"}
+        ``"published"`` (default: a file of unknown activity keeps its own
+        columns) uses the file's velocity, acceleration and torque-derivative
+        columns as released by their authors; ``"spectral"`` re-differentiates
+        position and torque over one cycle with the FFT (consistent with eq. 9's
+        periodicity; a cycle whose end misses its start by more than 1 % of its
+        range is closed by removing a linear drift, with an
+        :class:`~seadesign.trajectories.OpenCycleWarning`); ``"periodic"`` is
+        the periodic reading of a cycle (:mod:`seadesign.cycles`): ``"spectral"``
+        with a 10-harmonic fit (or ``max_harmonic``), closing the cycle on
+        purpose, so without the warning.
     allow_open : bool, default True
         With ``"spectral"``: close an open cycle (warn) rather than refuse.
         With ``"published"`` the file's derivatives are used as they are (a
@@ -548,16 +578,17 @@ def gait_trajectory(path, joint: str = "knee", body_mass_kg: float = 70.0, deriv
     """
     if joint not in ("knee", "ankle"):
         raise ValueError(f"joint must be 'knee' or 'ankle', got {joint!r}")
-    if derivatives not in ("published", "spectral"):
-        raise ValueError(f"derivatives must be 'published' or 'spectral', got {derivatives!r}")
+    if derivatives not in ("published", "periodic", "spectral"):
+        raise ValueError(f"derivatives must be 'published', 'periodic' or 'spectral', got {derivatives!r}")
     m = as_positive("body_mass_kg", body_mass_kg)
     allow_open = as_bool("allow_open", allow_open)
     if label is not None and not isinstance(label, str):
         raise TypeError(f"label must be a str, got {label!r}")
     if max_harmonic is not None:
         max_harmonic = as_int("max_harmonic", max_harmonic, minimum=1)
-        if derivatives != "spectral":
-            raise ValueError(f"max_harmonic={max_harmonic} needs derivatives='spectral', got {derivatives!r}")
+        if derivatives == "published":
+            raise ValueError(f"max_harmonic={max_harmonic} needs derivatives='spectral' or 'periodic', got "
+                             f"{derivatives!r}")
     path = _as_folder(path)
     if not path.is_file():
         raise FileNotFoundError(f"gait CSV {path} does not exist or is not a file")
@@ -588,6 +619,16 @@ def gait_trajectory(path, joint: str = "knee", body_mass_kg: float = 70.0, deriv
                          f"{MAX_MAGNITUDE:g} (they would overflow in the model)")
     name = label or f"{path.stem} {joint} ({m:g} kg)"
     try:
+        if derivatives == "periodic":
+            from .cycles import PERIODIC_HARMONICS
+            from .trajectories import OpenCycleWarning
+
+            with warnings.catch_warnings():  # the fit closes the published cycle on purpose
+                warnings.simplefilter("ignore", OpenCycleWarning)
+                return LoadTrajectory.from_samples(g["time"], g["position"], m * g["torque"], periodic=True,
+                                                   allow_open=allow_open, label=name,
+                                                   max_harmonic=PERIODIC_HARMONICS if max_harmonic is None
+                                                   else max_harmonic)
         if derivatives == "spectral":
             return LoadTrajectory.from_samples(g["time"], g["position"], m * g["torque"], periodic=True,
                                                allow_open=allow_open, max_harmonic=max_harmonic, label=name)

@@ -68,7 +68,7 @@ def brute_true(g, r, alphas=GRID):
 @pytest.fixture(scope="module")
 def the_atlas():
     """The atlas on the paper's stand-in (eq. 9, limits with friction neglected)."""
-    loads = atlas.load_tasks(body_mass_kg=70.0)
+    loads = atlas.load_tasks(body_mass_kg=70.0, derivatives="published")  # the reference reads those columns
     return atlas.design_atlas(loads, sd.ActuatorParams.table_i(), atlas.paper_limits(), sd.ThermalParams.table_i(),
                               RATIOS, model="convex")
 
@@ -76,7 +76,7 @@ def the_atlas():
 @pytest.fixture(scope="module")
 def true_atlas():
     """The atlas on the true model (the default)."""
-    loads = atlas.load_tasks(body_mass_kg=70.0)
+    loads = atlas.load_tasks(body_mass_kg=70.0, derivatives="published")  # the reference reads those columns
     return atlas.design_atlas(loads, sd.ActuatorParams.table_i(), atlas.paper_limits(), sd.ThermalParams.table_i(),
                               RATIOS)
 
@@ -181,7 +181,7 @@ def test_hour_temperature_matches_an_independent_ode_and_the_full_trace(the_atla
     i_rms = float(np.sqrt(np.mean((tau_m / KT) ** 2)))
     assert row.winding_temperature_c == pytest.approx(_winding_after(i_rms, 3600.0), abs=0.05)
     # the RMS shortcut against the cycle-by-cycle current over 10 minutes
-    tr = data.gait("walk_Winter", "ankle")
+    tr = data.gait("walk_Winter", "ankle", derivatives="published")
     cycles = int(600 / tr.duration_s)
     rep = tr.repeated(cycles)
     trace = sd.thermal.winding_temperature(rep.time_s, np.tile(tau_m / KT, cycles), act, th)
@@ -194,7 +194,7 @@ def test_activity_mix_is_the_brute_force_weighted_optimum(model):
     names = ["walk_Winter", "stairAscent_Riener", "sitToStand_Roebroeck"]
     w = {"walk_Winter": 0.6, "stairAscent_Riener": 0.3, "sitToStand_Roebroeck": 0.1}
     act = sd.ActuatorParams.table_i().replace(gear_ratio=20.0)
-    res = atlas.activity_mix({n: data.gait(n, "knee") for n in names}, w, act, atlas.paper_limits(), model=model)
+    res = atlas.activity_mix({n: data.gait(n, "knee", derivatives="published") for n in names}, w, act, atlas.paper_limits(), model=model)
     brute = globals()["brute_true" if model == "true" else "brute"]  # eq. 8 with friction-kept limits, or eq. 9
     total = np.zeros(GRID.size)
     feasible = np.ones(GRID.size, dtype=bool)
@@ -224,7 +224,7 @@ def _per_kg(name, joint):
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", PlausibilityWarning)
-        return data.gait(name, joint, 1.0)
+        return data.gait(name, joint, 1.0, derivatives="published")
 
 
 def test_robust_design_holds_at_every_vertex_independently():
@@ -248,7 +248,7 @@ def test_robust_design_holds_at_every_vertex_independently():
 def test_derivative_comparison_explains_walking_knee():
     act = sd.ActuatorParams.table_i()
     keys = [("walk_Winter", "knee"), ("stairAscent_Riener", "knee")]
-    pub = atlas.load_tasks(["walk_Winter", "stairAscent_Riener"], ["knee"])
+    pub = atlas.load_tasks(["walk_Winter", "stairAscent_Riener"], ["knee"], derivatives="published")
     spec = atlas.load_tasks(["walk_Winter", "stairAscent_Riener"], ["knee"], derivatives="spectral")
     t = atlas.derivative_comparison(pub, spec, act).set_index(["name", "joint"])
     w = t.loc[keys[0]]

@@ -113,7 +113,7 @@ def test_gait_files_load(gait_dir):
     for name in data.gait_names():
         raw = pd.read_csv(gait_dir / f"{name}.csv")
         for joint in ("knee", "ankle"):
-            tr = data.gait(name, joint, body_mass_kg=75)  # published derivative columns by default
+            tr = data.gait(name, joint, body_mass_kg=75, derivatives="published")  # the file's own columns
             assert tr.n_samples == 300 and np.all(np.isfinite(tr.torque_rate_nm_per_s))
             np.testing.assert_allclose(tr.torque_nm, 75 * raw[f"{joint}_torque"])
             np.testing.assert_allclose(tr.torque_rate_nm_per_s, 75 * raw[f"{joint}_torqueFirstDerivative"])
@@ -122,13 +122,13 @@ def test_gait_files_load(gait_dir):
                 warnings.simplefilter("ignore", sd.OpenCycleWarning)  # most published cycles do not close exactly
                 sp = data.gait(name, joint, body_mass_kg=75, derivatives="spectral")
             assert sp.n_samples == 300 and np.all(np.isfinite(sp.torque_rate_nm_per_s))
-    same = data.gait_trajectory(gait_dir / "walk_Winter.csv", "ankle", 70)
-    np.testing.assert_array_equal(same.torque_nm, data.gait("walk_Winter", "ankle").torque_nm)
+    same = data.gait_trajectory(gait_dir / "walk_Winter.csv", "ankle", 70)  # a file's own columns by default
+    np.testing.assert_array_equal(same.torque_nm, data.gait("walk_Winter", "ankle", derivatives="published").torque_nm)
     with pytest.warns(sd.OpenCycleWarning, match="position_rad misses its start"):
         data.gait("walk_Winter", "knee", derivatives="spectral")  # 0.069 rad at start, 0.039 rad at end
     with pytest.raises(ValueError, match="joint"):
         data.gait("walk_Winter", "hip")
-    with pytest.raises(ValueError, match="derivatives must be 'published' or 'spectral'"):
+    with pytest.raises(ValueError, match="derivatives must be .*'published' or 'spectral', got 'file'"):
         data.gait("walk_Winter", derivatives="file")
     with pytest.raises(ValueError, match="body_mass_kg must be positive"):
         data.gait("walk_Winter", body_mass_kg=-70)

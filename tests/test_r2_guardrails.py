@@ -107,13 +107,15 @@ def test_several_tasks_count_their_samples_together():
     assert any(_empty_by_histogram([WALK_KNEE.torque_nm, stairs.torque_nm], m) for m in (60, 80, 100))
 
 
-@pytest.mark.parametrize("name, joint", [("walk_Winter", "knee"), ("walk_Winter", "ankle"),
-                                         ("run_Novacheck", "knee"), ("stairAscent_Riener", "ankle"),
-                                         ("stairDescent_Riener", "knee"), ("stairDescent_Riener", "ankle"),
-                                         ("sitToStand_Roebroeck", "ankle")])
-@pytest.mark.parametrize("m", [8, 12, 20])
+_BOOK_TASKS = [("walk_Winter", "knee"), ("walk_Winter", "ankle"), ("run_Novacheck", "knee"),
+               ("stairAscent_Riener", "ankle"), ("stairDescent_Riener", "knee"), ("stairDescent_Riener", "ankle"),
+               ("sitToStand_Roebroeck", "ankle")]
+
+
+@pytest.mark.parametrize("name, joint, m", [(n, j, m) for n, j in _BOOK_TASKS for m in (8, 12)]
+                         + [("walk_Winter", "knee", 20)])
 def test_the_books_default_segment_counts_are_not_refused(name, joint, m):
-    """Chapters 4, 6 and 7 and the atlas use 8 and 12 segments, the benchmarks 20 on these files."""
+    """Chapters 4, 6 and 7 and the atlas use 8 and 12 segments on these files, the benchmarks 20 on the walking knee."""
     tr = data.gait(name, joint, 70.0)
     assert _empty_by_histogram([tr.torque_nm], m) == 0
     design_spring(tr, ACT20, segments=m)

@@ -219,8 +219,12 @@ def test_nonlinear_and_direction_dependent_columns(cat):
     kw = drive_limits(cat, w["motor"], w["gearbox"], max_elongation_rad=ELONG)
     d = design_spring(TASKS, act, **kw)
     # the batch ranked with the direction-dependent program: its eq. 9 is design_spring's for that actuator
-    best = s.table[s.table["feasible"]].sort_values("energy_j").iloc[0]
-    assert (best["motor"], best["gearbox"]) == (w["motor"], w["gearbox"])
+    feas = s.table[s.table["feasible"]]
+    best = feas.sort_values("energy_j").iloc[0]
+    # records with identical constants (e.g. maxon's A and B variants of a motor) tie exactly: the winner is one of them
+    tied = feas[feas["energy_j"] <= best["energy_j"] * (1 + 1e-12)]
+    assert (w["motor"], w["gearbox"]) in set(zip(tied["motor"], tied["gearbox"]))
+    best = tied[(tied["motor"] == w["motor"]) & (tied["gearbox"] == w["gearbox"])].iloc[0]
     assert best["energy_j"] == pytest.approx(d.energy_convex_j / sum(t.weight for t in TASKS), rel=1e-9)
     assert d.energy_exact_j / sum(t.weight for t in TASKS) == pytest.approx(w["energy_eq8_j"], rel=1e-12)
     with pytest.raises(ValueError, match="nonlinear_segments"):

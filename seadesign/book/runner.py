@@ -423,7 +423,7 @@ def _check_gait_csv(out):
     joints = list(out.get("joints", [])) + ([out["joint"]] if isinstance(out.get("joint"), str) else [])
     for joint in dict.fromkeys(joints or ["knee", "ankle"]):
         try:
-            gait_trajectory(out["gait_csv"], joint, out.get("body_mass_kg", 70.0))
+            gait_trajectory(out["gait_csv"], joint, out.get("body_mass_kg", 70.0), derivatives="periodic")  # as read
         except (TypeError, ValueError, KeyError) as exc:
             raise ValueError(f"parameter gait_csv: {out['gait_csv']} cannot be used for the {joint}: {exc}") from None
 
