@@ -24,7 +24,8 @@ import math
 
 import numpy as np
 
-__all__ = ["abs_affine_interval", "feasible_set", "in_set", "quadratic_sublevel", "minimize_pieces"]
+__all__ = ["abs_affine_interval", "feasible_set", "in_set", "quadratic_sublevel", "minimize_pieces",
+           "minimize_rows"]
 
 
 def abs_affine_interval(offset, slope, bound):
@@ -55,6 +56,10 @@ def abs_affine_interval(offset, slope, bound):
 def feasible_set(forbidden_lo, forbidden_hi, lower: float, upper: float):
     """The closed intervals of ``[lower, upper]`` outside every open interval ``(forbidden_lo, forbidden_hi)``.
 
+    The half-lines among the forbidden intervals (most of what peak limits forbid) only move the
+    two outer ends, so they are reduced first and only the bounded intervals that reach between
+    those ends are sorted.
+
     Parameters
     ----------
     forbidden_lo, forbidden_hi : ndarray
@@ -71,13 +76,23 @@ def feasible_set(forbidden_lo, forbidden_hi, lower: float, upper: float):
     fl, fh = np.ravel(forbidden_lo), np.ravel(forbidden_hi)
     keep = fl < fh
     fl, fh = fl[keep], fh[keep]
+    left, right = fl == -np.inf, fh == np.inf
+    if np.any(left & right):
+        return np.empty(0), np.empty(0)
+    # the set lies in [lo_end, hi_end]: the half-lines (-inf, a) and (b, inf) are open at a and b
+    lo_end = max(float(lower), float(np.max(fh[left])) if left.any() else -np.inf)
+    hi_end = min(float(upper), float(np.min(fl[right])) if right.any() else np.inf)
+    if not lo_end <= hi_end:
+        return np.empty(0), np.empty(0)
+    inner = ~left & ~right & (fh > lo_end) & (fl < hi_end)  # a bounded interval that reaches into it
+    fl, fh = fl[inner], fh[inner]
     order = np.argsort(fl, kind="stable")
     fl, fh = fl[order], fh[order]
     reach = np.maximum.accumulate(fh) if fh.size else fh
     gap_lo = np.concatenate(([-np.inf], reach))  # a gap starts where every earlier interval has ended
     gap_hi = np.concatenate((fl, [np.inf]))
     ok = gap_hi >= gap_lo
-    lo, hi = np.maximum(gap_lo[ok], lower), np.minimum(gap_hi[ok], upper)
+    lo, hi = np.maximum(gap_lo[ok], lo_end), np.minimum(gap_hi[ok], hi_end)
     ok = (hi >= lo) & (lo < np.inf) & (hi > -np.inf)
     return lo[ok], hi[ok]
 
@@ -162,28 +177,21 @@ def minimize_pieces(breaks, state_of_point, a2, a1, a0, set_lo, set_hi, sublevel
     """
     if set_lo.size == 0:
         return None
-    lower, upper = float(set_lo[0]), float(set_hi[-1])
-    inner = breaks[(breaks >= lower) & (breaks <= upper)]
-    ends = np.unique(np.concatenate((inner, set_lo, set_hi[np.isfinite(set_hi)])))
-    # candidates 1: every elementary end point that is feasible, with its own state
-    pts = ends[in_set(ends, set_lo, set_hi)]
+    if set_lo.size == 1 and not sublevels and a2 > 0:  # the common case, with fewer and smaller arrays
+        return _minimize_interval(breaks, state_of_point, a2, a1, a0, float(set_lo[0]), float(set_hi[0]))
+    # candidates 1: every end of the set that is not a breakpoint, with its own state
+    pts = np.unique(np.concatenate((set_lo, set_hi)))
+    pts = pts[np.isfinite(pts)]
     j = np.searchsorted(breaks, pts)
     at_break = (j < breaks.size) & (breaks[np.minimum(j, breaks.size - 1)] == pts) if breaks.size else np.zeros(
         pts.size, dtype=bool)
-    pts_at_break = pts[at_break]
     pts = pts[~at_break]  # a breakpoint's own value is a rounding artefact but for an isolated point
     pk = state_of_point(pts)
     ok = _meets(sublevels, pk, pts)
     pts, pk = pts[ok], pk[ok]
-    # candidates 2: the open elementary intervals, each inside one piece and either feasible or not
-    left = ends
-    right = np.concatenate((ends[1:], [np.inf])) if not math.isfinite(upper) else ends[1:]
-    left = left[: right.size]
-    mid = np.where(np.isfinite(right), 0.5 * (left + right), left + np.maximum(1.0, abs(left)))
-    seg_ok = (right > left) & in_set(mid, set_lo, set_hi)
-    left, right, mid = left[seg_ok], right[seg_ok], mid[seg_ok]
-    k = np.searchsorted(breaks, mid, side="left")
-    lo, hi = left.copy(), right.copy()
+    # candidates 2: the open elementary intervals (a piece inside one interval of the set), no sort needed
+    left, right, k = _pieces_in(breaks, set_lo, set_hi)
+    lo, hi = left, right
     for c2, c1, c0, level in sublevels:
         slo, shi = quadratic_sublevel(c2, c1[k], c0[k], level)
         lo, hi = np.maximum(lo, slo), np.minimum(hi, shi)
@@ -203,8 +211,8 @@ def minimize_pieces(breaks, state_of_point, a2, a1, a0, set_lo, set_hi, sublevel
     width = right - left
     step = np.minimum(0.25 * width, 1e-12 * np.maximum(np.abs(seg_x), 1e-300))
     seg_x = np.where(seg_x <= left, left + step, np.where(seg_x >= right, right - step, seg_x))
-    if seg_x.size == 0 and pts.size == 0 and pts_at_break.size:  # only isolated feasible points remain
-        pts = pts_at_break
+    if seg_x.size == 0 and pts.size == 0 and breaks.size:  # only isolated feasible points remain: breakpoints
+        pts = np.unique(breaks[in_set(breaks, set_lo, set_hi)])
         pk = state_of_point(pts)
         ok = _meets(sublevels, pk, pts)
         pts, pk = pts[ok], pk[ok]
@@ -218,6 +226,120 @@ def minimize_pieces(breaks, state_of_point, a2, a1, a0, set_lo, set_hi, sublevel
     j = int(np.flatnonzero(tie)[np.argmin(cand_x[tie])])
     xb, kb = float(cand_x[j]), int(cand_k[j])
     return xb, float(value[j]), kb
+
+
+def minimize_rows(breaks, state_of_point, a2, a1, a0, lo: float, hi: float):
+    r""":func:`minimize_pieces` for ``K`` functions at once, each convex in every piece, on one interval.
+
+    Row ``j`` is :math:`a_{2,j}\alpha^2 + a_{1,jk}\alpha + a_{0,jk}` in state ``k`` on
+    :math:`[\mathrm{lo}, \mathrm{hi}]`, over the same breakpoints (e.g. one design per gear
+    ratio: the standstill windows do not depend on it). The candidates and the choice among
+    them are :func:`minimize_pieces`'s, as 2-D arrays (rows × the pieces inside the interval).
+
+    Parameters
+    ----------
+    breaks : ndarray, shape (N,)
+        Sorted breakpoints, repeats allowed.
+    state_of_point : callable
+        ``points -> states`` (as for :func:`minimize_pieces`).
+    a2 : ndarray, shape (K,)
+        Quadratic coefficients, all positive.
+    a1, a0 : ndarray, shape (K, N + 1)
+        The other coefficients of each row and state.
+    lo, hi : float
+        The interval, ``lo <= hi`` (``hi`` may be inf) [rad/(N·m)].
+
+    Returns
+    -------
+    alpha, value : ndarray, shape (K,)
+        The minimiser of each row (the smallest among minimisers within rounding) and its value.
+    """
+    K, n = a2.size, breaks.size
+    kl, kh = int(breaks.searchsorted(lo, "right")), int(breaks.searchsorted(hi, "left"))
+    ends = [e for e, at in ((lo, kl > 0 and breaks[kl - 1] == lo), (hi, kh < n and breaks[kh] == hi))
+            if math.isfinite(e) and not at]
+    if not ends and hi <= lo and math.isfinite(lo):  # an isolated point at a breakpoint
+        ends = [lo]
+    cand_x, cand_v = [], []
+    if hi > lo:  # the non-empty pieces kl … kh, the same for every row
+        inner = breaks[kl:kh]
+        left, right = np.concatenate(((lo,), inner)), np.concatenate((inner, (hi,)))
+        live = np.flatnonzero(right > left)
+        left, right, cols = left[live], right[live], kl + live
+        b1 = a1[:, cols]
+        x = (b1 * (-0.5 / a2)[:, None]).clip(left, right)
+        step = np.minimum(0.25 * (right - left), 1e-12 * np.maximum(np.abs(x), 1e-300))
+        x = np.where(x <= left, left + step, np.where(x >= right, right - step, x))
+        cand_x.append(x)
+        cand_v.append(a2[:, None] * x * x + b1 * x + a0[:, cols])
+    if ends:
+        pts = np.array(ends)
+        k = state_of_point(pts)
+        cand_x.append(np.broadcast_to(pts, (K, pts.size)))
+        cand_v.append(a2[:, None] * pts * pts + a1[:, k] * pts + a0[:, k])
+    if not cand_x:
+        return np.full(K, np.nan), np.full(K, np.nan)
+    cx, cv = np.concatenate(cand_x, axis=1), np.concatenate(cand_v, axis=1)
+    best = cv.min(axis=1)
+    tie = cv <= (best + 1e-12 * np.maximum(np.abs(best), 1e-300) + 1e-300)[:, None]
+    pick = np.argmin(np.where(tie, cx, np.inf), axis=1)
+    rows = np.arange(K)
+    return cx[rows, pick], cv[rows, pick]
+
+
+def _minimize_interval(breaks, state_of_point, a2, a1, a0, lo, hi):
+    """:func:`minimize_pieces` on one interval ``[lo, hi]`` without sublevels, ``a2 > 0``: the same candidates."""
+    n = breaks.size
+    kl, kh = int(breaks.searchsorted(lo, "right")), int(breaks.searchsorted(hi, "left"))
+    ends = [e for e, at in ((lo, kl > 0 and breaks[kl - 1] == lo), (hi, kh < n and breaks[kh] == hi))
+            if math.isfinite(e) and not at]
+    if not ends and hi <= lo and math.isfinite(lo):  # an isolated point at a breakpoint
+        ends = [lo]
+    cand_x, cand_v = [], []
+    if hi > lo:  # pieces kl … kh, between lo, the breakpoints inside and hi (an empty piece's value is inf)
+        inner = breaks[kl:kh]
+        left, right = np.concatenate(((lo,), inner)), np.concatenate((inner, (hi,)))
+        b1 = a1[kl:kh + 1]
+        x = (b1 * (-0.5 / a2)).clip(left, right)
+        step = np.minimum(0.25 * (right - left), 1e-12 * np.maximum(np.abs(x), 1e-300))
+        x = np.where(x <= left, left + step, np.where(x >= right, right - step, x))
+        v = a2 * x * x + b1 * x + a0[kl:kh + 1]
+        v[right <= left] = np.inf
+        cand_x.append(x)
+        cand_v.append(v)
+    if ends:
+        pts = np.array(ends)
+        k = state_of_point(pts)
+        cand_x.append(pts)
+        cand_v.append(a2 * pts * pts + a1[k] * pts + a0[k])
+    if not cand_x:
+        return None
+    cx, cv = np.concatenate(cand_x), np.concatenate(cand_v)
+    best = float(cv.min())
+    if not best < np.inf:
+        return None
+    tie = cv <= best + 1e-12 * max(abs(best), 1e-300) + 1e-300
+    j = int(np.flatnonzero(tie)[cx[tie].argmin()])
+    piece = hi > lo and j <= kh - kl
+    return float(cx[j]), float(cv[j]), kl + j if piece else int(k[j - (kh - kl + 1 if hi > lo else 0)])
+
+def _pieces_in(breaks, set_lo, set_hi):
+    """The open elementary intervals of the pieces inside the set: ``(left, right, state)`` of each non-empty one.
+
+    Piece ``k`` is the open interval between the ``(k-1)``-th and ``k``-th sorted breakpoints; each
+    set interval ``[L, H]`` meets the pieces from the one just above ``L`` to the one just below ``H``.
+    """
+    n = breaks.size
+    kl = np.searchsorted(breaks, set_lo, side="right")  # the piece just above L: breakpoints <= L
+    kh = np.searchsorted(breaks, set_hi, side="left")  # the piece just below H: breakpoints < H
+    cnt = np.where(set_hi > set_lo, kh - kl + 1, 0)
+    j = np.repeat(np.arange(cnt.size), cnt)
+    k = np.arange(int(cnt.sum())) - np.repeat(np.cumsum(cnt) - cnt, cnt) + kl[j]
+    pl = np.where(k > 0, breaks[np.maximum(k - 1, 0)] if n else 0.0, -np.inf)
+    pr = np.where(k < n, breaks[np.minimum(k, n - 1)] if n else 0.0, np.inf)
+    left, right = np.maximum(pl, set_lo[j]), np.minimum(pr, set_hi[j])
+    ok = right > left
+    return left[ok], right[ok], k[ok]
 
 
 def _meets(sublevels, k, x) -> np.ndarray:
