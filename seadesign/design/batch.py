@@ -136,8 +136,9 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
     model : {"convex", "true"}, default "convex"
         ``"true"``: eq. 8 with every limit with friction kept, the exact design of
         :mod:`~seadesign.design.true_model` at each ratio (linear springs; a direction-dependent gear
-        efficiency is allowed), each checked by the model's kernels. Not vectorised over the ratios:
-        a ratio costs about one :func:`~seadesign.design.design_spring` call.
+        efficiency is allowed), each checked by the model's kernels. Vectorised over the ratios
+        (:func:`~seadesign.design.true_pieces.sweep`); a ratio whose optimum on the compliance bounds
+        breaks a limit costs one :func:`~seadesign.design.design_spring` call.
 
     Returns
     -------
@@ -250,52 +251,44 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
 
 
 def _true_model(tasks, actuator, r, limits, lower, upper) -> BatchDesigns:
-    """``model="true"``: the exact eq. 8 design with friction-kept limits at each ratio, checked by the kernels."""
-    from ..energy import energy_convex
-    from ..model import _eq5, _motor_state
+    """``model="true"``: the exact eq. 8 design with friction-kept limits at each ratio, checked by the kernels.
+
+    Vectorised over the ratios (:func:`~seadesign.design.true_pieces.sweep`: the standstill windows'
+    order does not depend on the ratio); a ratio whose optimum on the compliance bounds breaks a
+    limit is designed by :func:`~seadesign.design.true_model.solve_checked`, as ``design_spring`` designs it.
+    """
     from . import true_model
     from .problem import DesignProblem
+    from .true_pieces import sweep
 
+    if any(t.actuator is not None for t in tasks):
+        raise ValueError("design_gear_ratios: tasks with their own actuator are not supported; pass one actuator")
     K = r.size
-    out = {k: np.full(K, np.nan) for k in ("x", "e9", "e8", "v", "t", "u", "p")}
-    feasible = np.zeros(K, dtype=bool)
-    conflicts, active = [], []
-    for k, g in enumerate(r):
-        act = actuator.replace(gear_ratio=float(g))
-        cons = build_constraints(act, **limits)
-        try:
-            x, value, table, kernel, size = true_model.solve_checked(DesignProblem(tasks, act, 1, None, [1.0], "sum"),
-                                                                     cons, lower, upper)
-        except InfeasibleDesignError as exc:
-            conflicts.append(tuple(exc.conflicts))
-            active.append(())
-            continue
-        if not all(v <= b * (1 + FEASIBILITY_RTOL) for v, b in table.values()):
-            raise SolverError(f"design_gear_ratios: the true-model optimum at gear ratio {g:g} violates a limit "
-                              "with friction kept", "infeasible_result")
-        if not abs(kernel - value) <= 1e-9 * size + 1e-300:
-            raise SolverError(f"design_gear_ratios: at gear ratio {g:g} the true-model solver's eq. 8 ({value!r} J) "
-                              f"differs from the model's ({kernel!r} J)", "inconsistent")
-        feasible[k] = True
-        conflicts.append(())
-        active.append(tuple(n for n, (v, b) in table.items() if v >= b * (1 - 1e-6)))
-        e8 = e9 = 0.0
-        peaks = dict(v=0.0, t=0.0, u=0.0, p=0.0)
-        km2 = act.motor_constant_nm_per_sqrt_w ** 2
-        for t in tasks:
-            dq, tau = _motor_state(t.trajectory, act, x, True)  # eqs. 7 and 1 with the Coulomb sign, once
-            power = _power(tau, dq, km2)
-            e8 += t.weight * t.trajectory.dt_s * float(power.sum())
-            e9 += t.weight * energy_convex(t.trajectory, act, x)
-            peaks = dict(v=max(peaks["v"], float(np.abs(dq).max())), t=max(peaks["t"], float(np.abs(tau).max())),
-                         u=max(peaks["u"], float(np.abs(_eq5(tau, dq, act.torque_constant_nm_per_a,
-                                                             act.resistance_ohm)).max())),
-                         p=max(peaks["p"], float(power.max())))
-        out["x"][k], out["e9"][k], out["e8"][k] = x, e9, e8
-        for key in "vtup":
-            out[key][k] = peaks[key]
-    return BatchDesigns(r, feasible, conflicts, out["x"], out["e9"], out["e8"], out["v"], out["t"], out["u"], out["p"],
-                        active, feasible_with_friction=feasible.copy())
+    cons = build_constraints(actuator.replace(gear_ratio=float(r[0])), **limits)
+    if [(c.name, c.bound) for c in cons] == [(c.name, c.bound) for c in build_constraints(
+            actuator.replace(gear_ratio=float(r[-1])), **limits)]:
+        groups = [(np.arange(K), cons)]  # the limits do not move with the ratio: every ratio at once
+    else:
+        groups = [(np.array([k]), build_constraints(actuator.replace(gear_ratio=float(g)), **limits))
+                  for k, g in enumerate(r)]
+    out = {"conflicts": [()] * K}
+    active = [()] * K
+    for idx, cons in groups:
+        def one(j, idx=idx, cons=cons):
+            act = actuator.replace(gear_ratio=float(r[idx[j]]))
+            return true_model.solve_checked(DesignProblem(tasks, act, 1, None, [1.0], "sum"), cons, lower, upper)
+        part = sweep(tasks, actuator, r[idx], cons, lower, upper, one)
+        for key in ("x", "e9", "e8", "v", "t", "u", "p", "feasible"):
+            out.setdefault(key, np.zeros(K, dtype=part[key].dtype))[idx] = part[key]
+        for j, k in enumerate(idx.tolist()):
+            out["conflicts"][k] = part["conflicts"][j]
+            active[k] = tuple(c.name for c in cons if part[c.name][j] >= c.bound * (1 - 1e-6)) if part["feasible"][
+                j] else ()
+    feasible = out["feasible"]
+    nan = lambda a: np.where(feasible, a, np.nan)  # noqa: E731
+    return BatchDesigns(r, feasible, list(out["conflicts"]), nan(out["x"]), nan(out["e9"]), nan(out["e8"]),
+                        nan(out["v"]), nan(out["t"]), nan(out["u"]), nan(out["p"]), active,
+                        feasible_with_friction=feasible.copy())
 
 
 def _column_dot(u, v):

@@ -49,13 +49,15 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from ..model import coulomb_level_nm, elongation_rad, motor_current_a, standstill_threshold_rad_per_s
+from ..model import (affine_rows, coulomb_level_nm, elongation_rad, motor_current_a,
+                     standstill_threshold_rad_per_s)
 from .._cache import cached_on
 from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLimit
 from .drive_limits import (CurrentLimit, InductiveVoltageLimit, RmsCurrentLimit, WindingTemperatureLimit,
                            bandwidth_harmonic, spectral_derivative)
 from .errors import InfeasibleDesignError
 from .intervals import abs_affine_interval, feasible_set, minimize_pieces
+from .true_pieces import energy_coefficients
 
 __all__ = ["COVERS", "covers", "is_quadratic_limit", "solve", "solve_checked", "limits_with_friction",
            "evaluate_with_friction"]
@@ -129,6 +131,26 @@ class _Windows:
         at = np.searchsorted(self.enters, x, side="right") - np.searchsorted(self.enters, x, side="left")
         return np.searchsorted(self.pos, x, side="left") + at
 
+    def sums(self, traj):
+        """The events' channel prefix sums (:class:`~seadesign.design.true_pieces.EventSums`), made on first use."""
+        sums = self.__dict__.get("_sums")
+        if sums is None:
+            from .true_pieces import EventSums
+
+            sums = self._sums = EventSums(traj, self)
+        return sums
+
+
+def _rows(act, scale):
+    """The channel rows ``(u, v, T0, T1)`` of eqs. 7 and 1 at a compliance scale, ``(4, 5)`` (cached per actuator)."""
+    cache = cached_on(act, "_true_model_rows", dict)
+    out = cache.get(scale)
+    if out is None:
+        rows = affine_rows(act)
+        out = cache[scale] = np.array([rows.velocity.offset, scale * rows.velocity.slope, rows.torque.offset,
+                                       scale * rows.torque.slope])
+    return out
+
 
 def _windows(traj, actuator, scale) -> _Windows:
     """The windows of ``traj`` at ``scale`` (the band :math:`\\theta/r` from the package's one threshold)."""
@@ -150,29 +172,47 @@ class _Block:
         self.u, self.v = p.velocity.offset, p.velocity.slope
         self.T0, self.T1 = p.torque.offset, p.torque.slope
         self.V0, self.V1 = p.voltage.offset, p.voltage.slope
-        mu = coulomb_level_nm(sc.traj.torque_nm, act)
-        self.mu = np.broadcast_to(np.asarray(mu, dtype=float), (self.n,))
+        self.act = act
         self.kt, self.rm = act.torque_constant_nm_per_a, act.resistance_ohm
         self.km2 = act.motor_constant_nm_per_sqrt_w ** 2
         self.w = sc.weight * sc.traj.dt_s
-        # every sample's sign below all windows: -sign(v) where moving, the fixed sign where not
-        self.s0 = np.empty(self.n)
+        # eq. 8's coefficients from the events' prefix sums and the actuator's channel rows (module true_pieces)
+        s = sc.scale
+        self.sums = self.win.sums(sc.traj)
+        lam = act.gear_load_coulomb_fraction / act.gear_ratio
+        self.load = bool(act.gear_load_coulomb_fraction)
+        self.a2, self.start1, self.start0, self.c1, self.c0 = energy_coefficients(
+            self.sums, _rows(act, s), act.coulomb_nm, lam, self.km2, self.w, self.load)
+
+    @cached_property
+    def mu(self) -> np.ndarray:
+        """The Coulomb level of eq. 1 at each sample [N·m]."""
+        mu = coulomb_level_nm(self.sc.traj.torque_nm, self.act)
+        return np.broadcast_to(np.asarray(mu, dtype=float), (self.n,))
+
+    @cached_property
+    def fixed(self) -> np.ndarray:
+        """Whether each sample's Coulomb sign is the same at every compliance (no torque rate)."""
         fixed = np.ones(self.n, dtype=bool)
         fixed[self.win.moving] = False
-        self.s0[self.win.moving] = self.win.below
-        self.s0[fixed] = self.win.still_sign
-        self.fixed = fixed
+        return fixed
 
-    @property
-    def a2(self) -> float:
-        return float(self.w * np.sum(self.T1 * self.T1 / self.km2 + self.T1 * self.v))
+    @cached_property
+    def s0(self) -> np.ndarray:
+        """Every sample's sign below all windows: -sign(v) where moving, the fixed sign where not."""
+        s0 = np.empty(self.n)
+        s0[self.win.moving] = self.win.below
+        s0[self.fixed] = self.win.still_sign
+        return s0
 
     def energy_start(self):
         """``(a1, a0)`` of eq. 8 below every window (summed over the samples), weighted."""
-        c = self.T0 + self.mu * self.s0
-        a1 = self.w * float(np.sum(2.0 * self.T1 * c / self.km2 + self.T1 * self.u + c * self.v))
-        a0 = self.w * float(np.sum(c * c / self.km2 + c * self.u))
-        return a1, a0
+        return self.start1, self.start0
+
+    def energy_pieces(self):
+        """``(a1, a0)`` of eq. 8 in every state of this scenario's own events, weighted: arrays of ``2m + 1``."""
+        P = self.sums.prefix(self.load)
+        return self.start1 + self.c1 @ P, self.start0 + self.c0 @ P
 
     @cached_property
     def _events(self):
@@ -180,21 +220,19 @@ class _Block:
         i = self.win.moving
         s_from = np.concatenate((self.win.below, np.zeros(i.size)))
         s_to = np.concatenate((np.zeros(i.size), -self.win.below))
-        mu2, T02, T12, u2, v2 = (np.concatenate((x[i], x[i])) for x in (self.mu, self.T0, self.T1, self.u, self.v))
-        return SimpleNamespace(mu=mu2, T1=T12, u=u2, v=v2, ds=s_to - s_from, c_from=T02 + mu2 * s_from,
-                               c_to=T02 + mu2 * s_to)
+        mu2, T02, T12 = (np.concatenate((x[i], x[i])) for x in (self.mu, self.T0, self.T1))
+        return SimpleNamespace(T1=T12, c_from=T02 + mu2 * s_from, c_to=T02 + mu2 * s_to)
 
     def energy_deltas(self):
         r"""Change of ``(a1, a0)`` at each event, in the windows' sorted order.
 
         A sign change :math:`s \to s'` of sample *i* changes :math:`c_i = T_{0,i} + \mu_i s` by
         :math:`\mu_i(s' - s)`, hence :math:`a_1` by :math:`w\mu_i\Delta s(2T_{1,i}/k_m^2 + v_i)` and
-        :math:`a_0` by :math:`w(c'^2 - c^2)/k_m^2 + w\mu_i\Delta s\,u_i`.
+        :math:`a_0` by :math:`w(c'^2 - c^2)/k_m^2 + w\mu_i\Delta s\,u_i`: linear in the events' channels
+        (:meth:`~seadesign.design.true_pieces.EventSums.rows`).
         """
-        e, o = self._events, self.win.order
-        d1 = self.w * e.mu * e.ds * (2.0 * e.T1 / self.km2 + e.v)
-        d0 = self.w * ((e.c_to * e.c_to - e.c_from * e.c_from) / self.km2 + e.mu * e.ds * e.u)
-        return d1[o], d0[o]
+        E = self.sums.rows(self.load)
+        return self.c1 @ E, self.c0 @ E
 
     def rms(self):
         """Mean squared current: ``c2`` and ``(c1, c0)`` per state of this scenario's own events."""
@@ -300,15 +338,16 @@ def solve(problem, constraints, lower, upper):
             return np.searchsorted(pos, x, side="left") + at
 
     a2 = sum(blk.a2 for blk in blocks)
-    starts = [blk.energy_start() for blk in blocks]
-    start1, start0 = sum(s[0] for s in starts), sum(s[1] for s in starts)
-    deltas = [blk.energy_deltas() for blk in blocks]
-    d1 = np.concatenate([d[0] for d in deltas])
-    d0 = np.concatenate([d[1] for d in deltas])
-    if merged is not None:
-        d1, d0 = d1[merged], d0[merged]
-    a1 = np.concatenate(([start1], start1 + np.cumsum(d1)))
-    a0 = np.concatenate(([start0], start0 + np.cumsum(d0)))
+    if merged is None:  # every state's coefficients from the trajectory's cached prefix sums
+        a1, a0 = blocks[0].energy_pieces()
+    else:
+        starts = [blk.energy_start() for blk in blocks]
+        start1, start0 = sum(s[0] for s in starts), sum(s[1] for s in starts)
+        deltas = [blk.energy_deltas() for blk in blocks]
+        d1 = np.concatenate([d[0] for d in deltas])[merged]
+        d0 = np.concatenate([d[1] for d in deltas])[merged]
+        a1 = np.concatenate(([start1], start1 + np.cumsum(d1)))
+        a0 = np.concatenate(([start0], start0 + np.cumsum(d0)))
 
     sub = []
     for con in constraints:
@@ -335,8 +374,11 @@ def solve(problem, constraints, lower, upper):
             lo, hi = _forbidden(blk, con)
             flo.append(lo)
             fhi.append(hi)
-    set_lo, set_hi = feasible_set(np.concatenate(flo) if flo else np.empty(0),
-                                  np.concatenate(fhi) if fhi else np.empty(0), float(lower), hi_bound)
+    if flo:
+        set_lo, set_hi = feasible_set(np.concatenate(flo), np.concatenate(fhi), float(lower), hi_bound)
+    else:  # the compliance bounds alone
+        ok = float(lower) <= hi_bound
+        set_lo, set_hi = np.array([float(lower)] if ok else []), np.array([hi_bound] if ok else [])
     best = minimize_pieces(pos, state_of_point, a2, a1, a0, set_lo, set_hi, sub)
     if best is None:
         names = [c.name for c in constraints]
@@ -442,8 +484,10 @@ def evaluate_with_friction(tasks, actuator, constraints, spring, scales=(1.0,), 
     magnitude_j : float
         :math:`\Delta t\sum|i_m v_s|`, weighted [J]: the size against which eq. 8's rounding is judged.
     """
-    from ..model import _eq5, _motor_state, _power
+    from ..model import _eq1, _eq5, _eq7, _motor_state, _power
     from .report import _scaled
+
+    linear = isinstance(spring, float)  # a linear compliance [rad/(N·m)]
 
     worst = {con.name: -math.inf for con in constraints if isinstance(con, COVERS)}
     energy = magnitude = 0.0
@@ -455,7 +499,13 @@ def evaluate_with_friction(tasks, actuator, constraints, spring, scales=(1.0,), 
             w = t.weight / len(scales) if weights is None else weights[j]
             j += 1
             sp = _scaled(spring, s)
-            dq, tau = _motor_state(tr, act, sp, True)  # eqs. 7 and 1 with the Coulomb sign, once
+            if linear:  # eqs. 7 and 1 with the Coulomb sign, once: the kernels of _motor_state at one compliance
+                r = act.gear_ratio
+                dq = _eq7(tr.velocity_rad_per_s, tr.torque_rate_nm_per_s, sp, r)
+                tau = _eq1(_eq7(tr.acceleration_rad_per_s2, tr.torque_accel_nm_per_s2, sp, r), dq, tr.torque_nm, act,
+                           standstill_threshold_rad_per_s(tr, act), True, r)
+            else:
+                dq, tau = _motor_state(tr, act, sp, True)  # eqs. 7 and 1 with the Coulomb sign, once
             power = _power(tau, dq, act.motor_constant_nm_per_sqrt_w ** 2)
             energy += w * tr.dt_s * float(np.sum(power))
             magnitude += w * tr.dt_s * float(np.sum(np.abs(power)))
@@ -465,8 +515,9 @@ def evaluate_with_friction(tasks, actuator, constraints, spring, scales=(1.0,), 
                 if isinstance(con, VelocityLimit):
                     v = np.abs(dq)
                     val = float(v.max()) if con.p == math.inf else float(np.mean(v ** con.p) ** (1.0 / con.p))
-                elif isinstance(con, ElongationLimit):
-                    val = float(np.max(np.abs(elongation_rad(tr, sp))))
+                elif isinstance(con, ElongationLimit):  # a linear spring's |α τ_l| peaks where |τ_l| does
+                    val = abs(sp) * float(np.max(np.abs(tr.torque_nm))) if linear else float(np.max(np.abs(
+                        elongation_rad(tr, sp))))
                 elif isinstance(con, VoltageLimit):
                     val = float(np.max(np.abs(_eq5(tau, dq, kt, act.resistance_ohm))))
                 elif isinstance(con, InductiveVoltageLimit):  # L di/dt of the friction-free current (module doc)
