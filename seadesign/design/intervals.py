@@ -25,7 +25,7 @@ import math
 import numpy as np
 
 __all__ = ["abs_affine_interval", "feasible_set", "in_set", "quadratic_sublevel", "minimize_pieces",
-           "minimize_rows"]
+           "minimize_rows", "points_inside"]
 
 
 def abs_affine_interval(offset, slope, bound):
@@ -146,7 +146,7 @@ def quadratic_sublevel(c2, c1, c0, level):
     return np.where(quad, qlo, lin_lo), np.where(quad, qhi, lin_hi)
 
 
-def minimize_pieces(breaks, state_of_point, a2, a1, a0, set_lo, set_hi, sublevels=()):
+def minimize_pieces(breaks, state_of_point, a2, a1, a0, set_lo, set_hi, sublevels=(), inside=None):
     r"""Global minimiser of a piecewise quadratic on a union of closed intervals.
 
     The function is :math:`a_2\alpha^2 + a_{1,k}\alpha + a_{0,k}` with state ``k`` on the open
@@ -168,6 +168,8 @@ def minimize_pieces(breaks, state_of_point, a2, a1, a0, set_lo, set_hi, sublevel
     sublevels : sequence of (c2, c1, c0, level)
         Further constraints ``c2 α² + c1[k] α + c0[k] <= level`` per state ``k`` (e.g. an RMS
         limit), each convex in every state (``c2 >= 0``).
+    inside : tuple of ndarray, optional
+        :func:`points_inside` of ``breaks``, when the caller keeps it (e.g. per trajectory).
 
     Returns
     -------
@@ -178,7 +180,8 @@ def minimize_pieces(breaks, state_of_point, a2, a1, a0, set_lo, set_hi, sublevel
     if set_lo.size == 0:
         return None
     if set_lo.size == 1 and not sublevels and a2 > 0:  # the common case, with fewer and smaller arrays
-        return _minimize_interval(breaks, state_of_point, a2, a1, a0, float(set_lo[0]), float(set_hi[0]))
+        return _minimize_interval(breaks, state_of_point, a2, a1, a0, float(set_lo[0]), float(set_hi[0]),
+                                  points_inside(breaks) if inside is None else inside)
     # candidates 1: every end of the set that is not a breakpoint, with its own state
     pts = np.unique(np.concatenate((set_lo, set_hi)))
     pts = pts[np.isfinite(pts)]
@@ -287,41 +290,66 @@ def minimize_rows(breaks, state_of_point, a2, a1, a0, lo: float, hi: float):
     return cx[rows, pick], cv[rows, pick]
 
 
-def _minimize_interval(breaks, state_of_point, a2, a1, a0, lo, hi):
-    """:func:`minimize_pieces` on one interval ``[lo, hi]`` without sublevels, ``a2 > 0``: the same candidates."""
+def points_inside(breaks):
+    r"""Each piece's points just inside its ends and whether it is empty: ``(in_left, in_right, empty)``, ``N + 1``.
+
+    Piece ``k`` lies between breakpoints ``k - 1`` and ``k`` (infinite ends outside them); the point
+    just inside an end is the end moved by :math:`\min(w/4, 10^{-12}|x|)` towards the piece's inside,
+    as :func:`minimize_pieces` places an infimum at an open end.
+
+    Parameters
+    ----------
+    breaks : ndarray, shape (N,)
+        Sorted breakpoints.
+    """
+    left = np.concatenate(([-np.inf], breaks))
+    right = np.concatenate((breaks, [np.inf]))
+    quarter = 0.25 * (right - left)
+    with np.errstate(invalid="ignore"):
+        in_left = left + np.minimum(quarter, 1e-12 * np.maximum(np.abs(left), 1e-300))
+        in_right = right - np.minimum(quarter, 1e-12 * np.maximum(np.abs(right), 1e-300))
+    return in_left, in_right, right <= left
+
+
+def _minimize_interval(breaks, state_of_point, a2, a1, a0, lo, hi, inside):
+    """:func:`minimize_pieces` on one interval ``[lo, hi]`` without sublevels, ``a2 > 0``: the same candidates.
+
+    The pieces' candidates are ordered as the pieces are, so among ties the first is the smallest.
+    """
     n = breaks.size
     kl, kh = int(breaks.searchsorted(lo, "right")), int(breaks.searchsorted(hi, "left"))
-    ends = [e for e, at in ((lo, kl > 0 and breaks[kl - 1] == lo), (hi, kh < n and breaks[kh] == hi))
+    # the ends that are not breakpoints, with their own state (kl above lo, kh below hi; no event at either)
+    ends = [(e, k) for e, k, at in ((lo, kl, kl > 0 and breaks[kl - 1] == lo), (hi, kh, kh < n and breaks[kh] == hi))
             if math.isfinite(e) and not at]
-    if not ends and hi <= lo and math.isfinite(lo):  # an isolated point at a breakpoint
-        ends = [lo]
-    cand_x, cand_v = [], []
-    if hi > lo:  # pieces kl … kh, between lo, the breakpoints inside and hi (an empty piece's value is inf)
+    if not ends and hi <= lo and math.isfinite(lo):  # an isolated point at a breakpoint: its own state
+        ends = [(lo, int(state_of_point(np.array([lo]))[0]))]
+    cands = [(e, a2 * e * e + float(a1[k]) * e + float(a0[k]), k) for e, k in ends]
+    best = min((c[1] for c in cands), default=math.inf)
+    if hi > lo:  # pieces kl … kh, between lo, the breakpoints inside and hi
         inner = breaks[kl:kh]
         left, right = np.concatenate(((lo,), inner)), np.concatenate((inner, (hi,)))
+        in_left, in_right, empty = (a[kl:kh + 1].copy() for a in inside)
+        for j in {0, kh - kl}:  # the first and last pieces end at lo and hi: their inside points again
+            lj, rj = float(left[j]), float(right[j])
+            w4 = 0.25 * (rj - lj)
+            if math.isfinite(lj):
+                in_left[j] = lj + min(w4, 1e-12 * max(abs(lj), 1e-300))
+            if math.isfinite(rj):
+                in_right[j] = rj - min(w4, 1e-12 * max(abs(rj), 1e-300))
+            empty[j] = not rj > lj
         b1 = a1[kl:kh + 1]
         x = (b1 * (-0.5 / a2)).clip(left, right)
-        step = np.minimum(0.25 * (right - left), 1e-12 * np.maximum(np.abs(x), 1e-300))
-        x = np.where(x <= left, left + step, np.where(x >= right, right - step, x))
+        x = np.where(x <= left, in_left, np.where(x >= right, in_right, x))
         v = a2 * x * x + b1 * x + a0[kl:kh + 1]
-        v[right <= left] = np.inf
-        cand_x.append(x)
-        cand_v.append(v)
-    if ends:
-        pts = np.array(ends)
-        k = state_of_point(pts)
-        cand_x.append(pts)
-        cand_v.append(a2 * pts * pts + a1[k] * pts + a0[k])
-    if not cand_x:
+        v[empty] = np.inf
+        best = min(best, float(v.min()))
+        tie = v <= best + 1e-12 * max(abs(best), 1e-300) + 1e-300
+        j = int(tie.argmax())
+        if tie[j]:  # the candidates follow the pieces' order: the first tie is the smallest
+            cands.append((float(x[j]), float(v[j]), kl + j))
+    if not cands:
         return None
-    cx, cv = np.concatenate(cand_x), np.concatenate(cand_v)
-    best = float(cv.min())
-    if not best < np.inf:
-        return None
-    tie = cv <= best + 1e-12 * max(abs(best), 1e-300) + 1e-300
-    j = int(np.flatnonzero(tie)[cx[tie].argmin()])
-    piece = hi > lo and j <= kh - kl
-    return float(cx[j]), float(cv[j]), kl + j if piece else int(k[j - (kh - kl + 1 if hi > lo else 0)])
+    return min((c for c in cands if c[1] <= best + 1e-12 * max(abs(best), 1e-300) + 1e-300), key=lambda c: c[0])
 
 def _pieces_in(breaks, set_lo, set_hi):
     """The open elementary intervals of the pieces inside the set: ``(left, right, state)`` of each non-empty one.

@@ -56,8 +56,8 @@ from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLim
 from .drive_limits import (CurrentLimit, InductiveVoltageLimit, RmsCurrentLimit, WindingTemperatureLimit,
                            bandwidth_harmonic, spectral_derivative)
 from .errors import InfeasibleDesignError
-from .intervals import abs_affine_interval, feasible_set, minimize_pieces
-from .true_pieces import energy_coefficients
+from .intervals import abs_affine_interval, feasible_set, minimize_pieces, points_inside
+from .true_pieces import event_coefficients, start_sums
 
 __all__ = ["COVERS", "covers", "is_quadratic_limit", "solve", "solve_checked", "limits_with_friction",
            "evaluate_with_friction"]
@@ -131,6 +131,11 @@ class _Windows:
         at = np.searchsorted(self.enters, x, side="right") - np.searchsorted(self.enters, x, side="left")
         return np.searchsorted(self.pos, x, side="left") + at
 
+    @cached_property
+    def inside(self):
+        """:func:`~seadesign.design.intervals.points_inside` of the sorted events (made on first use)."""
+        return points_inside(self.pos)
+
     def sums(self, traj):
         """The events' channel prefix sums (:class:`~seadesign.design.true_pieces.EventSums`), made on first use."""
         sums = self.__dict__.get("_sums")
@@ -142,13 +147,17 @@ class _Windows:
 
 
 def _rows(act, scale):
-    """The channel rows ``(u, v, T0, T1)`` of eqs. 7 and 1 at a compliance scale, ``(4, 5)`` (cached per actuator)."""
+    """The channel rows ``(u, v, T0, T1)`` of eqs. 7 and 1 at a compliance scale, ``(4, 5)``, and the events'
+    coefficients at unit weight (:func:`~seadesign.design.true_pieces.event_coefficients`), cached per actuator."""
     cache = cached_on(act, "_true_model_rows", dict)
     out = cache.get(scale)
     if out is None:
         rows = affine_rows(act)
-        out = cache[scale] = np.array([rows.velocity.offset, scale * rows.velocity.slope, rows.torque.offset,
-                                       scale * rows.torque.slope])
+        rows = np.array([rows.velocity.offset, scale * rows.velocity.slope, rows.torque.offset,
+                         scale * rows.torque.slope])
+        km2, lam = act.motor_constant_nm_per_sqrt_w ** 2, act.gear_load_coulomb_fraction / act.gear_ratio
+        out = cache[scale] = (rows, event_coefficients(rows, act.coulomb_nm, lam, km2,
+                                                       bool(act.gear_load_coulomb_fraction)))
     return out
 
 
@@ -181,8 +190,9 @@ class _Block:
         self.sums = self.win.sums(sc.traj)
         lam = act.gear_load_coulomb_fraction / act.gear_ratio
         self.load = bool(act.gear_load_coulomb_fraction)
-        self.a2, self.start1, self.start0, self.c1, self.c0 = energy_coefficients(
-            self.sums, _rows(act, s), act.coulomb_nm, lam, self.km2, self.w, self.load)
+        rows, c10 = _rows(act, s)
+        self.a2, self.start1, self.start0 = start_sums(self.sums, rows, act.coulomb_nm, lam, self.km2, self.w)
+        self.c10 = self.w * c10  # (2, C): the events' coefficients of a1 and a0
 
     @cached_property
     def mu(self) -> np.ndarray:
@@ -211,8 +221,10 @@ class _Block:
 
     def energy_pieces(self):
         """``(a1, a0)`` of eq. 8 in every state of this scenario's own events, weighted: arrays of ``2m + 1``."""
-        P = self.sums.prefix(self.load)
-        return self.start1 + self.c1 @ P, self.start0 + self.c0 @ P
+        a1, a0 = self.c10 @ self.sums.prefix(self.load)
+        a1 += self.start1
+        a0 += self.start0
+        return a1, a0
 
     @cached_property
     def _events(self):
@@ -231,8 +243,8 @@ class _Block:
         :math:`a_0` by :math:`w(c'^2 - c^2)/k_m^2 + w\mu_i\Delta s\,u_i`: linear in the events' channels
         (:meth:`~seadesign.design.true_pieces.EventSums.rows`).
         """
-        E = self.sums.rows(self.load)
-        return self.c1 @ E, self.c0 @ E
+        d1, d0 = self.c10 @ self.sums.rows(self.load)
+        return d1, d0
 
     def rms(self):
         """Mean squared current: ``c2`` and ``(c1, c0)`` per state of this scenario's own events."""
@@ -325,13 +337,14 @@ def solve(problem, constraints, lower, upper):
     blocks = [_Block(sc) for sc in problem.scenarios]
     if len(blocks) == 1:
         blk = blocks[0]
-        pos, state_of_point = blk.win.pos, blk.win.state_of_point
+        pos, state_of_point, inside = blk.win.pos, blk.win.state_of_point, blk.win.inside
         merged = None
     else:  # every scenario's events in one sorted list
         allpos = np.concatenate([b.win.pos for b in blocks])
         merged = np.argsort(allpos, kind="stable")
         pos = allpos[merged]
         enters = np.sort(np.concatenate([b.win.enters for b in blocks]))
+        inside = None
 
         def state_of_point(x):
             at = np.searchsorted(enters, x, side="right") - np.searchsorted(enters, x, side="left")
@@ -379,7 +392,7 @@ def solve(problem, constraints, lower, upper):
     else:  # the compliance bounds alone
         ok = float(lower) <= hi_bound
         set_lo, set_hi = np.array([float(lower)] if ok else []), np.array([hi_bound] if ok else [])
-    best = minimize_pieces(pos, state_of_point, a2, a1, a0, set_lo, set_hi, sub)
+    best = minimize_pieces(pos, state_of_point, a2, a1, a0, set_lo, set_hi, sub, inside)
     if best is None:
         names = [c.name for c in constraints]
         raise InfeasibleDesignError(
@@ -426,6 +439,12 @@ def solve_checked(problem, constraints, lower, upper):
         x, value = solve(problem, constraints, lower, upper)
         table, energy, magnitude = evaluate(x)
     return x, value, table, energy, magnitude
+
+
+def _peaks(traj):
+    """``(max |q̇_l|, max |τ_l|)`` of a trajectory [rad/s], [N·m] (cached on the immutable record)."""
+    return cached_on(traj, "_true_model_peaks", lambda: (float(np.max(np.abs(traj.velocity_rad_per_s))),
+                                                          float(np.max(np.abs(traj.torque_nm)))))
 
 
 def limits_with_friction(tasks, actuator, constraints, spring, scales=(1.0,), fallback=None) -> dict:
@@ -501,14 +520,17 @@ def evaluate_with_friction(tasks, actuator, constraints, spring, scales=(1.0,), 
             sp = _scaled(spring, s)
             if linear:  # eqs. 7 and 1 with the Coulomb sign, once: the kernels of _motor_state at one compliance
                 r = act.gear_ratio
+                peak_qd, peak_tau = _peaks(tr)
                 dq = _eq7(tr.velocity_rad_per_s, tr.torque_rate_nm_per_s, sp, r)
+                # the package's standstill threshold (standstill_threshold_rad_per_s) from the cached peak |q̇_l|
                 tau = _eq1(_eq7(tr.acceleration_rad_per_s2, tr.torque_accel_nm_per_s2, sp, r), dq, tr.torque_nm, act,
-                           standstill_threshold_rad_per_s(tr, act), True, r)
+                           1e-9 * r * (peak_qd + 1e-300), True, r)
             else:
                 dq, tau = _motor_state(tr, act, sp, True)  # eqs. 7 and 1 with the Coulomb sign, once
             power = _power(tau, dq, act.motor_constant_nm_per_sqrt_w ** 2)
-            energy += w * tr.dt_s * float(np.sum(power))
-            magnitude += w * tr.dt_s * float(np.sum(np.abs(power)))
+            energy += w * tr.dt_s * float(power.sum())
+            magnitude += w * tr.dt_s * float(np.abs(power).sum())
+            abs_tau = None
             for con in constraints:
                 if not isinstance(con, COVERS):
                     continue
@@ -516,10 +538,9 @@ def evaluate_with_friction(tasks, actuator, constraints, spring, scales=(1.0,), 
                     v = np.abs(dq)
                     val = float(v.max()) if con.p == math.inf else float(np.mean(v ** con.p) ** (1.0 / con.p))
                 elif isinstance(con, ElongationLimit):  # a linear spring's |α τ_l| peaks where |τ_l| does
-                    val = abs(sp) * float(np.max(np.abs(tr.torque_nm))) if linear else float(np.max(np.abs(
-                        elongation_rad(tr, sp))))
+                    val = abs(sp) * peak_tau if linear else float(np.abs(elongation_rad(tr, sp)).max())
                 elif isinstance(con, VoltageLimit):
-                    val = float(np.max(np.abs(_eq5(tau, dq, kt, act.resistance_ohm))))
+                    val = float(np.abs(_eq5(tau, dq, kt, act.resistance_ohm)).max())
                 elif isinstance(con, InductiveVoltageLimit):  # L di/dt of the friction-free current (module doc)
                     if not tr.periodic:
                         raise ValueError("winding_inductance_h needs a periodic trajectory (di/dt is a spectral "
@@ -528,13 +549,15 @@ def evaluate_with_friction(tasks, actuator, constraints, spring, scales=(1.0,), 
                                              bandwidth_harmonic(tr))
                     val = float(np.max(np.abs(_eq5(tau, dq, kt, act.resistance_ohm) + con.inductance_h * di)))
                 elif isinstance(con, TorqueLimit):
-                    val = float(np.max(np.abs(tau)))
+                    abs_tau = np.abs(tau) if abs_tau is None else abs_tau
+                    val = float(abs_tau.max())
                 elif isinstance(con, RmsCurrentLimit):
                     val = float(np.sqrt(np.mean(tau * tau))) / kt
                     if isinstance(con, WindingTemperatureLimit):
                         val = con.temperature(val)
                 else:  # the peak current
-                    val = float(np.max(np.abs(tau))) / kt
+                    abs_tau = np.abs(tau) if abs_tau is None else abs_tau
+                    val = float(abs_tau.max()) / kt
                 worst[con.name] = max(worst[con.name], val)
     out = {}
     for con in constraints:

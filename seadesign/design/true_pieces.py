@@ -36,7 +36,7 @@ from .errors import InfeasibleDesignError, SolverError
 from .intervals import minimize_rows
 from .report import FEASIBILITY_RTOL
 
-__all__ = ["EventSums", "energy_coefficients", "sweep"]
+__all__ = ["EventSums", "start_sums", "event_coefficients", "sweep"]
 
 
 class EventSums:
@@ -89,8 +89,8 @@ class EventSums:
         return P
 
 
-def energy_coefficients(S, rows, mu_t, lam, km2, w, load):
-    r"""Eq. 8's :math:`a_2`, its ``(a1, a0)`` below every window, and the rows that give every state's from the events.
+def start_sums(S, rows, mu_t, lam, km2, w):
+    r"""Eq. 8's :math:`a_2` and its ``(a1, a0)`` below every window, from the trajectory's Gram matrix.
 
     Parameters
     ----------
@@ -108,21 +108,16 @@ def energy_coefficients(S, rows, mu_t, lam, km2, w, load):
         :math:`k_m^2` [N²·m²/W].
     w : float
         Weight times the sample period [s].
-    load : bool
-        Whether to give the load-dependent rows (13 instead of 6 columns).
 
     Returns
     -------
     a2, start1, start0 : float or ndarray, shape (R,)
         [J·(N·m/rad)², J·N·m/rad, J].
-    c1, c0 : ndarray, shape (C,) or (R, C)
-        ``a1 = start1 + c1 @ P`` and ``a0 = start0 + c0 @ P`` with ``P = S.prefix(load)``.
     """
     q0, q1, q2 = S.q
-    one = rows.ndim == 2
     Q = rows @ S.G @ np.swapaxes(rows, -1, -2)  # every Σ of a product of two of u, v, T0, T1
     H = rows @ S.h.T  # Σ of each times s0 and times |τ_l| s0
-    if one:  # plain floats: one design pays no array overhead
+    if rows.ndim == 2:  # plain floats: one design pays no array overhead
         Q, H, lam = Q.tolist(), H.tolist(), float(lam)
 
         def q(a, b):
@@ -143,17 +138,41 @@ def energy_coefficients(S, rows, mu_t, lam, km2, w, load):
     start0 = w * (q(T0, T0) / km2 + q(T0, U) + mu_t * (2.0 * h(T0, 0) / km2 + h(U, 0))
                   + lam * (2.0 * h(T0, 1) / km2 + h(U, 1))
                   + (mu_t * mu_t * q0 + 2.0 * mu_t * lam * q1 + lam * lam * q2) / km2)
+    return a2, start1, start0
+
+
+def event_coefficients(rows, mu_t, lam, km2, load):
+    """The coefficients of the events' channels in :math:`a_1` and :math:`a_0` at unit weight.
+
+    Parameters
+    ----------
+    rows : ndarray, shape (4, 5) or (R, 4, 5)
+        As for :func:`start_sums`.
+    mu_t, lam, km2 : float or ndarray
+        As for :func:`start_sums`.
+    load : bool
+        Whether to give the load-dependent columns (13 instead of 6).
+
+    Returns
+    -------
+    ndarray, shape (2, C) or (R, 2, C)
+        ``a1, a0 = start + w * (this @ P)`` with ``P = EventSums.prefix(load)``.
+    """
+    U, V, T0, T1 = 0, 1, 2, 3
     g1 = 2.0 * rows[..., T1, :] / km2 + rows[..., V, :]
     g0 = 2.0 * rows[..., T0, :] / km2 + rows[..., U, :]
     lead = g1.shape[:-1]
-    col = (lambda v: np.full(lead + (1,), v)) if one else (lambda v: np.broadcast_to(np.reshape(v, (-1, 1)), lead + (1,)))
-    lam_c = lam if one else np.reshape(lam, (-1, 1))
-    c1 = [-w * mu_t * g1, col(0.0)]
-    c0 = [-w * mu_t * g0, col(w * mu_t * mu_t / km2)]
+    lam_c = np.reshape(lam, (-1, 1)) if lead else float(lam)
+
+    def col(v):
+        return np.broadcast_to(np.reshape(v, (-1, 1)) if lead else np.reshape(v, (1,)), lead + (1,))
+
+    c1 = [-mu_t * g1, col(0.0)]
+    c0 = [-mu_t * g0, col(mu_t * mu_t / km2)]
     if load:
-        c1 += [-w * lam_c * g1, col(0.0), col(0.0)]
-        c0 += [-w * lam_c * g0, col(2.0 * w * mu_t * lam / km2), col(w * lam * lam / km2)]
-    return a2, start1, start0, np.concatenate(c1, axis=-1), np.concatenate(c0, axis=-1)
+        c1 += [-lam_c * g1, col(0.0), col(0.0)]
+        c0 += [-lam_c * g0, col(2.0 * mu_t * lam / km2), col(lam * lam / km2)]
+    return np.stack((np.concatenate(c1, axis=-1), np.concatenate(c0, axis=-1)), axis=-2)
 
 
 def _ratio_rows(actuator, r) -> np.ndarray:
@@ -291,10 +310,12 @@ def sweep(tasks, actuator, r, cons, lower, upper, one_ratio):
     lam = actuator.gear_load_coulomb_fraction / r
     a2, s1, s0 = np.zeros(K), np.zeros(K), np.zeros(K)
     for S, w in zip(sums, weights):
-        a2_t, s1_t, s0_t, c1, c0 = energy_coefficients(S, rows, actuator.coulomb_nm, lam, km2, w, load)
+        a2_t, s1_t, s0_t = start_sums(S, rows, actuator.coulomb_nm, lam, km2, w)
         a2, s1, s0 = a2 + a2_t, s1 + s1_t, s0 + s0_t
-    if folded:  # the weights are in the merged prefix sums: the coefficients at weight 1
-        _, _, _, c1, c0 = energy_coefficients(sums[0], rows, actuator.coulomb_nm, lam, km2, 1.0, load)
+    c10 = event_coefficients(rows, actuator.coulomb_nm, lam, km2, load)
+    if not folded:  # one task: its weight is not in its cached prefix sums
+        c10 = weights[0] * c10
+    c1, c0 = c10[:, 0], c10[:, 1]
     x, value = np.full(K, np.nan), np.full(K, np.nan)
     convex = a2 > 0
     if float(lower) <= hi_bound:
