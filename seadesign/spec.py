@@ -35,7 +35,11 @@ import numpy as np
 
 __all__ = ["spec_sheet", "SpecSheet"]
 
-#: Limit keyword -> (label, unit, what the design constrained).
+#: What the true model (``model="true"``) constrains where the stand-in neglects the Coulomb friction.
+_TRUE_MODEL = {"max_torque_nm": "eq. 1, Coulomb friction kept", "max_voltage_v": "eq. 5, Coulomb friction kept",
+               "max_current_a": "τm/kt, Coulomb friction kept", "max_rms_current_a": "τm/kt, Coulomb friction kept"}
+
+#: Limit keyword -> (label, unit, what the design constrained on the paper's stand-in).
 _LIMITS = {
     "max_velocity_rad_per_s": ("peak motor velocity", "rad/s", "eq. 7"),
     "max_torque_nm": ("peak motor torque", "N·m", "eq. 1, Coulomb friction neglected"),
@@ -299,11 +303,15 @@ def _limits(design) -> list:
         if key in imposed:
             name, cval, bound = imposed[key]
             source = f"imposed ({name})"
-        elif key in ratings:
-            bound, source = ratings[key]
-            cval = None
-        else:
-            bound, source, cval = None, "none", None
+            if getattr(design, "model", "convex") == "true":
+                what = _TRUE_MODEL.get(key, what)
+        else:  # not a limit of the design: nothing was constrained
+            what = "–"
+            if key in ratings:
+                bound, source = ratings[key]
+                cval = None
+            else:
+                bound, source, cval = None, "none", None
         value = worst[key]
         if key == "max_velocity_rad_per_s" and key in imposed and "(peak)" not in imposed[key][0]:
             value = imposed[key][1]  # a velocity norm other than the peak: the constrained norm itself

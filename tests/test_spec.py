@@ -111,3 +111,16 @@ def test_selection_spec_method():
     sel = design_actuator([gait("walk_Winter", "ankle")], ["tmotor_u8_kv100_table_i"], [50],
                           coulomb_friction_nm=0.036, progress=False)
     assert sel.spec().data["kind"] == "selection"
+
+
+@pytest.mark.parametrize("model, voltage_on", [("convex", "eq. 5, Coulomb friction neglected"),
+                                               ("true", "eq. 5, Coulomb friction kept")])
+def test_the_sheet_says_what_each_limit_was_designed_on(model, voltage_on):
+    d = design_spring(sd.LoadTrajectory.sinusoid(2.0), sd.ActuatorParams.table_i(), model=model, max_voltage_v=True,
+                      max_elongation_rad=math.radians(15))
+    lim = {r["limit"]: r for r in d.spec().to_dict()["limits"]}
+    assert lim["max_voltage_v"]["constrained"] == voltage_on
+    assert lim["max_elongation_rad"]["constrained"] == "spring elongation δs"
+    # a quantity the design did not limit was constrained on nothing, whatever its rating
+    assert lim["max_rms_current_a"]["bound_source"].startswith("rating")
+    assert lim["max_rms_current_a"]["constrained"] == lim["max_torque_nm"]["constrained"] == "–"
