@@ -291,7 +291,7 @@ def minimize_rows(breaks, state_of_point, a2, a1, a0, lo: float, hi: float):
 
 
 def points_inside(breaks):
-    r"""Each piece's points just inside its ends and whether it is empty: ``(in_left, in_right, empty)``, ``N + 1``.
+    r"""Each piece's points just inside its ends, whether it is empty, and its ends: five arrays of ``N + 1``.
 
     Piece ``k`` lies between breakpoints ``k - 1`` and ``k`` (infinite ends outside them); the point
     just inside an end is the end moved by :math:`\min(w/4, 10^{-12}|x|)` towards the piece's inside,
@@ -308,7 +308,7 @@ def points_inside(breaks):
     with np.errstate(invalid="ignore"):
         in_left = left + np.minimum(quarter, 1e-12 * np.maximum(np.abs(left), 1e-300))
         in_right = right - np.minimum(quarter, 1e-12 * np.maximum(np.abs(right), 1e-300))
-    return in_left, in_right, right <= left
+    return in_left, in_right, right <= left, left, right
 
 
 def _minimize_interval(breaks, state_of_point, a2, a1, a0, lo, hi, inside):
@@ -325,23 +325,24 @@ def _minimize_interval(breaks, state_of_point, a2, a1, a0, lo, hi, inside):
         ends = [(lo, int(state_of_point(np.array([lo]))[0]))]
     cands = [(e, a2 * e * e + float(a1[k]) * e + float(a0[k]), k) for e, k in ends]
     best = min((c[1] for c in cands), default=math.inf)
-    if hi > lo:  # pieces kl … kh, between lo, the breakpoints inside and hi
-        inner = breaks[kl:kh]
-        left, right = np.concatenate(((lo,), inner)), np.concatenate((inner, (hi,)))
-        in_left, in_right, empty = (a[kl:kh + 1].copy() for a in inside)
-        for j in {0, kh - kl}:  # the first and last pieces end at lo and hi: their inside points again
-            lj, rj = float(left[j]), float(right[j])
-            w4 = 0.25 * (rj - lj)
-            if math.isfinite(lj):
-                in_left[j] = lj + min(w4, 1e-12 * max(abs(lj), 1e-300))
-            if math.isfinite(rj):
-                in_right[j] = rj - min(w4, 1e-12 * max(abs(rj), 1e-300))
-            empty[j] = not rj > lj
-        b1 = a1[kl:kh + 1]
+    if hi > lo:  # pieces kl … kh, between lo, the breakpoints inside and hi: views of the kept arrays
+        in_left, in_right, empty = (a[kl:kh + 1] for a in inside[:3])
+        left, right = inside[3][kl:kh + 1], inside[4][kl:kh + 1]
+        b1, b0 = a1[kl:kh + 1], a0[kl:kh + 1]
         x = (b1 * (-0.5 / a2)).clip(left, right)
         x = np.where(x <= left, in_left, np.where(x >= right, in_right, x))
-        v = a2 * x * x + b1 * x + a0[kl:kh + 1]
+        v = a2 * x * x + b1 * x + b0
         v[empty] = np.inf
+        for j in {0, kh - kl}:  # the first and last pieces end at lo and hi: their candidates again, as numbers
+            lj = lo if j == 0 else float(left[j])
+            rj = hi if j == kh - kl else float(right[j])
+            if not rj > lj:
+                v[j] = np.inf
+                continue
+            c1, xj = float(b1[j]), min(max(float(b1[j]) * (-0.5 / a2), lj), rj)
+            step = min(0.25 * (rj - lj), 1e-12 * max(abs(xj), 1e-300))
+            xj = lj + step if xj <= lj else rj - step if xj >= rj else xj
+            x[j], v[j] = xj, a2 * xj * xj + c1 * xj + float(b0[j])
         best = min(best, float(v.min()))
         tie = v <= best + 1e-12 * max(abs(best), 1e-300) + 1e-300
         j = int(tie.argmax())
