@@ -67,6 +67,17 @@ class EventSums:
         s02 = s0 * s0
         self.q = np.array([float(np.sum(s02)), float(at @ s02), float((self.tau * self.tau) @ s02)])
         self._prefix = {}
+        self._products = []  # (rows, products): the rows are kept per actuator, so identity is enough
+
+    def products(self, rows):
+        """``(Q, H)`` as nested lists: the sums of products of the rows' channels (``rows @ G @ rows.T``) and of
+        each with ``s0`` and ``|τ_l| s0`` (``rows @ h.T``); kept for the last few actuators' rows."""
+        for kept, value in self._products:
+            if kept is rows:
+                return value
+        value = ((rows @ self.G @ rows.T).tolist(), (rows @ self.h.T).tolist())
+        self._products = [(rows, value)] + self._products[:7]
+        return value
 
     def rows(self, load: bool) -> np.ndarray:
         r"""The per-event channels ``(C, 2m)``: :math:`bX` (5 rows) and :math:`\kappa`; with ``load`` also
@@ -115,10 +126,9 @@ def start_sums(S, rows, mu_t, lam, km2, w):
         [J·(N·m/rad)², J·N·m/rad, J].
     """
     q0, q1, q2 = S.q
-    Q = rows @ S.G @ np.swapaxes(rows, -1, -2)  # every Σ of a product of two of u, v, T0, T1
-    H = rows @ S.h.T  # Σ of each times s0 and times |τ_l| s0
-    if rows.ndim == 2:  # plain floats: one design pays no array overhead
-        Q, H, lam = Q.tolist(), H.tolist(), float(lam)
+    if rows.ndim == 2:  # one actuator: plain floats, its products kept with the trajectory's sums
+        Q, H = S.products(rows)
+        lam = float(lam)
 
         def q(a, b):
             return Q[a][b]
@@ -126,6 +136,9 @@ def start_sums(S, rows, mu_t, lam, km2, w):
         def h(a, j):
             return H[a][j]
     else:
+        Q = rows @ S.G @ np.swapaxes(rows, -1, -2)  # every Σ of a product of two of u, v, T0, T1
+        H = rows @ S.h.T  # Σ of each times s0 and times |τ_l| s0
+
         def q(a, b):
             return Q[:, a, b]
 
@@ -224,7 +237,7 @@ def _checked_columns(tasks, actuator, r, x, cons):
         ``"t"``, ``"u"``, ``"p"`` (peak velocity [rad/s], torque [N·m], voltage [V], power [W]).
     """
     K, n = r.size, max(t.trajectory.n_samples for t in tasks)
-    step = max(1, 1_000_000 // n)  # ratios per block: arrays that stay in cache
+    step = max(1, 1_000_000 // n)  # ratios per block: bounded memory
     if K > step:
         parts = [_checked_columns(tasks, actuator, r[j:j + step], x[j:j + step], cons) for j in range(0, K, step)]
         return {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
