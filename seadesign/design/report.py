@@ -84,7 +84,11 @@ class SpringDesign:
         ``name -> (value, bound)`` for every constraint imposed (all met to
         ``FEASIBILITY_RTOL``).
     active_constraints : tuple of str
-        Constraints holding with equality (within 1e-6 relative).
+        Constraints holding with equality (within 1e-6 relative), and those the solver names in
+        ``also_active``: for a true-model design, a limit whose friction-kept value jumps where the
+        optimum rests against it (:func:`~seadesign.design.true_limits.active_limits`), and a limit
+        that the optimum without the peak limits breaks (eq. 8 is not convex, so a limit that
+        moved the design need not hold with equality at its optimum).
     method, solver, status : str
         How it was solved.
     solve_time_s : float
@@ -100,12 +104,13 @@ class SpringDesign:
 
     def __init__(self, spring, objective: dict, objective_value: float, constraints: dict, method: str, solver: str,
                  status: str, solve_time_s: float, tasks, actuator, optimum_unique=None, *, constraint_list=(),
-                 scales=(1.0,), model: str = "convex"):
+                 scales=(1.0,), model: str = "convex", also_active=()):
         self.spring = spring
         self.objective = objective
         self.objective_value = float(objective_value)
         self.constraints = constraints
-        self.active_constraints = tuple(k for k, (v, b) in constraints.items() if v >= b * (1 - 1e-6))
+        self.active_constraints = tuple(k for k, (v, b) in constraints.items()
+                                        if v >= b * (1 - 1e-6) or k in also_active)
         self.method, self.solver, self.status = method, solver, status
         self.solve_time_s = solve_time_s
         self.optimum_unique = optimum_unique

@@ -164,16 +164,22 @@ def _run_true(req):
 
     t0 = time.perf_counter()
     problem = DesignProblem(req.tasks, req.actuator, 1, None, req.scales, "sum")
-    x, value, table, kernel, scale = true_model.solve_checked(problem, req.constraints, req.lower, req.upper)
+    report = {}
+    x, value, table, kernel, scale = true_model.solve_checked(problem, req.constraints, req.lower, req.upper, report)
     elapsed = time.perf_counter() - t0
     check_returned(table, x, x, req.lower, req.upper, "exact (true model)")
     if not abs(kernel - value) <= 1e-9 * scale + 1e-300:
         raise SolverError(f"the true-model solver's energy {value!r} J differs from eq. 8 evaluated by the model "
                           f"{kernel!r} J", "inconsistent")
+    from .true_limits import active_limits
+
+    # active: at its bound, resting against a limit whose friction-kept value jumps there (true_limits), or a
+    # limit that the optimum without the peak limits breaks (eq. 8 is not convex: it moved the design)
+    active = active_limits(problem, req.constraints, float(x)) + report["moved_by"]
     return SpringDesign(LinearSpring._trusted(float(x)), req.objective.labels, kernel, table, "exact",
                         "piecewise-quadratic (eq. 8)", "optimal", elapsed, req.tasks, req.actuator,
                         None if problem.flat else True, constraint_list=req.constraints, scales=req.scales,
-                        model="true")
+                        model="true", also_active=active)
 
 
 # ---------------------------------------------------------------------------- the paper's stand-in

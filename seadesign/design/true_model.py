@@ -362,45 +362,56 @@ def solve(problem, constraints, lower, upper):
         a1 = np.concatenate(([start1], start1 + np.cumsum(d1)))
         a0 = np.concatenate(([start0], start0 + np.cumsum(d0)))
 
-    sub = []
-    for con in constraints:
+    subs, forbidden = {}, {}  # per limit: its quadratic sublevel sets, or what it forbids sample by sample
+    for k, con in enumerate(constraints):
         if isinstance(con, RmsCurrentLimit):
+            subs[k] = []
             for b, blk in enumerate(blocks):  # mean squared current <= bound², convex per piece
                 c2, c1, c0 = blk.rms()
                 if merged is not None:  # the scenario's states over the merged events
                     own = np.zeros(pos.size + 1, dtype=np.int64)
-                    owner = np.concatenate([np.full(x.win.pos.size, k) for k, x in enumerate(blocks)])[merged]
+                    owner = np.concatenate([np.full(x.win.pos.size, j) for j, x in enumerate(blocks)])[merged]
                     own[1:] = np.cumsum(owner == b)
                     c1, c0 = c1[own], c0[own]
-                sub.append((c2, c1, c0, con.bound ** 2))
+                subs[k].append((c2, c1, c0, con.bound ** 2))
         elif isinstance(con, VelocityLimit) and con.p == 2.0:
+            subs[k] = []
             for blk in blocks:  # mean squared motor velocity: no sign, one quadratic everywhere
                 n = blk.n
-                sub.append((float(np.sum(blk.v ** 2)) / n, np.full(pos.size + 1, 2.0 * float(np.sum(blk.u * blk.v)) / n),
-                            np.full(pos.size + 1, float(np.sum(blk.u ** 2)) / n), con.bound ** 2))
+                subs[k].append((float(np.sum(blk.v ** 2)) / n, np.full(pos.size + 1, 2.0 * float(np.sum(blk.u * blk.v)) / n),
+                                np.full(pos.size + 1, float(np.sum(blk.u ** 2)) / n), con.bound ** 2))
+        else:
+            parts = [_forbidden(blk, con) for blk in blocks]
+            forbidden[k] = (np.concatenate([lo for lo, _ in parts]), np.concatenate([hi for _, hi in parts]))
 
-    flo, fhi = [], []
-    for con in constraints:
-        if is_quadratic_limit(con):
-            continue
-        for blk in blocks:
-            lo, hi = _forbidden(blk, con)
-            flo.append(lo)
-            fhi.append(hi)
-    if flo:
-        set_lo, set_hi = feasible_set(np.concatenate(flo), np.concatenate(fhi), float(lower), hi_bound)
-    else:  # the compliance bounds alone
-        ok = float(lower) <= hi_bound
-        set_lo, set_hi = np.array([float(lower)] if ok else []), np.array([hi_bound] if ok else [])
-    best = minimize_pieces(pos, state_of_point, a2, a1, a0, set_lo, set_hi, sub, inside)
+    def minimum(ks, feasibility=False):
+        """The optimum under the limits ``ks`` only (None if they exclude every compliance); or whether one exists."""
+        flo = [forbidden[k][0] for k in ks if k in forbidden]
+        if flo:
+            set_lo, set_hi = feasible_set(np.concatenate(flo), np.concatenate([forbidden[k][1] for k in ks
+                                                                               if k in forbidden]),
+                                          float(lower), hi_bound)
+        else:  # the compliance bounds alone
+            ok = float(lower) <= hi_bound
+            set_lo, set_hi = np.array([float(lower)] if ok else []), np.array([hi_bound] if ok else [])
+        sub = [q for k in ks if k in subs for q in subs[k]]
+        if feasibility and not sub:  # per-sample limits only: feasible exactly where the set is not empty
+            return bool(set_lo.size)
+        best = minimize_pieces(pos, state_of_point, a2, a1, a0, set_lo, set_hi, sub, inside)
+        return best is not None if feasibility else best
+
+    best = minimum(range(len(constraints)))
     if best is None:
-        names = [c.name for c in constraints]
-        raise InfeasibleDesignError(
-            "no linear spring meets every limit with friction kept (true model): " + ", ".join(names), names)
+        from .true_limits import conflicts
+
+        names, why = conflicts(lambda ks: minimum(ks, feasibility=True), [c.name for c in constraints],
+                               float(lower), hi_bound)
+        raise InfeasibleDesignError("no linear spring meets every limit with friction kept (true model): " + why,
+                                    names)
     return best[0], best[1]
 
 
-def solve_checked(problem, constraints, lower, upper):
+def solve_checked(problem, constraints, lower, upper, report=None):
     """:func:`solve`, then the design evaluated by the model's kernels (the check every true-model design passes).
 
     The optimum without the per-sample peak limits comes first; where it meets them exactly it is
@@ -414,6 +425,10 @@ def solve_checked(problem, constraints, lower, upper):
         Limits of the types in ``COVERS``.
     lower, upper : float or None
         Compliance bounds [rad/(N·m)].
+    report : dict, optional
+        Filled with ``"moved_by"``: the per-sample limits that the optimum without them breaks
+        (what moved the design; eq. 8 is not convex, so such a limit need not hold with equality
+        at the optimum).
 
     Returns
     -------
@@ -435,9 +450,13 @@ def solve_checked(problem, constraints, lower, upper):
     quadratic = [c for c in constraints if is_quadratic_limit(c)]
     x, value = solve(problem, quadratic, lower, upper)
     table, energy, magnitude = evaluate(x)
+    moved_by = ()
     if len(quadratic) < len(constraints) and not all(v <= b for v, b in table.values()):
+        moved_by = tuple(k for k, (v, b) in table.items() if not v <= b)
         x, value = solve(problem, constraints, lower, upper)
         table, energy, magnitude = evaluate(x)
+    if report is not None:
+        report["moved_by"] = moved_by
     return x, value, table, energy, magnitude
 
 
