@@ -270,9 +270,12 @@ def minimize_rows(breaks, state_of_point, a2, a1, a0, lo: float, hi: float):
         live = np.flatnonzero(right > left)
         left, right, cols = left[live], right[live], kl + live
         b1 = a1[:, cols]
-        x = (b1 * (-0.5 / a2)[:, None]).clip(left, right)
-        step = np.minimum(0.25 * (right - left), 1e-12 * np.maximum(np.abs(x), 1e-300))
-        x = np.where(x <= left, left + step, np.where(x >= right, right - step, x))
+        x = b1 * (-0.5 / a2)[:, None]  # the vertex, clipped into its piece and then moved just inside an end
+        quarter = 0.25 * (right - left)
+        with np.errstate(invalid="ignore"):  # an infinite end is never an end the vertex is clipped to
+            in_left = left + np.minimum(quarter, 1e-12 * np.maximum(np.abs(left), 1e-300))
+            in_right = right - np.minimum(quarter, 1e-12 * np.maximum(np.abs(right), 1e-300))
+        x = np.where(x <= left, in_left, np.where(x >= right, in_right, x))
         cand_x.append(x)
         cand_v.append(a2[:, None] * x * x + b1 * x + a0[:, cols])
     if ends:
@@ -329,7 +332,7 @@ def _minimize_interval(breaks, state_of_point, a2, a1, a0, lo, hi, inside):
         in_left, in_right, empty = (a[kl:kh + 1] for a in inside[:3])
         left, right = inside[3][kl:kh + 1], inside[4][kl:kh + 1]
         b1, b0 = a1[kl:kh + 1], a0[kl:kh + 1]
-        x = (b1 * (-0.5 / a2)).clip(left, right)
+        x = b1 * (-0.5 / a2)  # the vertex, clipped into its (non-empty) piece and then moved just inside an end
         x = np.where(x <= left, in_left, np.where(x >= right, in_right, x))
         v = a2 * x * x + b1 * x + b0
         v[empty] = np.inf
