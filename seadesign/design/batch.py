@@ -259,6 +259,7 @@ def _true_model(tasks, actuator, r, limits, lower, upper) -> BatchDesigns:
     """
     from . import true_model
     from .problem import DesignProblem
+    from .true_limits import active_limits
     from .true_pieces import sweep
 
     if any(t.actuator is not None for t in tasks):
@@ -274,16 +275,19 @@ def _true_model(tasks, actuator, r, limits, lower, upper) -> BatchDesigns:
     out = {"conflicts": [()] * K}
     active = [()] * K
     for idx, cons in groups:
-        def one(j, idx=idx, cons=cons):
+        def one(j, idx=idx, cons=cons):  # as design_spring: the design, and the limits it names active besides
             act = actuator.replace(gear_ratio=float(r[idx[j]]))
-            return true_model.solve_checked(DesignProblem(tasks, act, 1, None, [1.0], "sum"), cons, lower, upper)
+            problem, report = DesignProblem(tasks, act, 1, None, [1.0], "sum"), {}
+            x, *rest = true_model.solve_checked(problem, cons, lower, upper, report)
+            return (x, *rest, active_limits(problem, cons, float(x)) + tuple(report["moved_by"]))
         part = sweep(tasks, actuator, r[idx], cons, lower, upper, one)
         for key in ("x", "e9", "e8", "v", "t", "u", "p", "feasible"):
             out.setdefault(key, np.zeros(K, dtype=part[key].dtype))[idx] = part[key]
         for j, k in enumerate(idx.tolist()):
             out["conflicts"][k] = part["conflicts"][j]
-            active[k] = tuple(c.name for c in cons if part[c.name][j] >= c.bound * (1 - 1e-6)) if part["feasible"][
-                j] else ()
+            also = part["also_active"][j]
+            active[k] = tuple(c.name for c in cons if part[c.name][j] >= c.bound * (1 - 1e-6) or c.name in also) if \
+                part["feasible"][j] else ()
     feasible = out["feasible"]
     nan = lambda a: np.where(feasible, a, np.nan)  # noqa: E731
     return BatchDesigns(r, feasible, list(out["conflicts"]), nan(out["x"]), nan(out["e9"]), nan(out["e8"]),

@@ -305,14 +305,16 @@ def sweep(tasks, actuator, r, cons, lower, upper, one_ratio):
     lower, upper : float or None
         Compliance bounds [rad/(N·m)].
     one_ratio : callable
-        ``k -> (alpha, value, table, energy, magnitude) or InfeasibleDesignError``: ratio ``k``'s design
-        by :func:`~seadesign.design.true_model.solve_checked`.
+        ``k -> (alpha, value, table, energy, magnitude[, also_active])`` or InfeasibleDesignError: ratio
+        ``k``'s design by :func:`~seadesign.design.true_model.solve_checked` (and the limits it names
+        active besides those at their bound).
 
     Returns
     -------
     dict
-        ``"x"``, ``"value"`` (the solver's eq. 8), ``"feasible"``, ``"conflicts"``, ``"table"`` (name ->
-        values) and the fields of :func:`_checked_columns`, per ratio.
+        ``"x"``, ``"value"`` (the solver's eq. 8), ``"feasible"``, ``"conflicts"``, ``"also_active"``
+        (``one_ratio``'s, empty for a ratio solved on its bounds) and the fields of
+        :func:`_checked_columns` (each limit's value by name among them), per ratio.
     """
     K = r.size
     hi_bound = math.inf if upper is None else float(upper)
@@ -342,10 +344,10 @@ def sweep(tasks, actuator, r, cons, lower, upper, one_ratio):
     ok = np.isfinite(x) & np.isfinite(value)
     for con in cons:
         ok &= out[con.name] <= con.bound
-    out.update(x=x, value=value, feasible=ok.copy(), conflicts=[()] * K)
+    out.update(x=x, value=value, feasible=ok.copy(), conflicts=[()] * K, also_active=[()] * K)
     for k in np.flatnonzero(~ok).tolist():  # the general path for that ratio: the feasible set, exactly
         try:
-            xk, vk, table, e8, mag = one_ratio(k)
+            xk, vk, table, e8, mag, *also = one_ratio(k)
         except InfeasibleDesignError as exc:
             out["feasible"][k], out["conflicts"][k] = False, tuple(exc.conflicts)
             continue
@@ -353,6 +355,7 @@ def sweep(tasks, actuator, r, cons, lower, upper, one_ratio):
         for key, val in one.items():
             out[key][k] = val[0]
         out["x"][k], out["value"][k], out["e8"][k], out["mag"][k] = xk, vk, e8, mag
+        out["also_active"][k] = tuple(also[0]) if also else ()
         for name, (v, _) in table.items():
             out[name][k] = v
         out["feasible"][k] = True
