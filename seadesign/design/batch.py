@@ -259,7 +259,7 @@ def _true_model(tasks, actuator, r, limits, lower, upper) -> BatchDesigns:
     """
     from . import true_model
     from .problem import DesignProblem
-    from .true_limits import active_limits
+    from .true_limits import also_active
     from .true_pieces import sweep
 
     if any(t.actuator is not None for t in tasks):
@@ -279,7 +279,7 @@ def _true_model(tasks, actuator, r, limits, lower, upper) -> BatchDesigns:
             act = actuator.replace(gear_ratio=float(r[idx[j]]))
             problem, report = DesignProblem(tasks, act, 1, None, [1.0], "sum"), {}
             x, *rest = true_model.solve_checked(problem, cons, lower, upper, report)
-            return (x, *rest, active_limits(problem, cons, float(x)) + tuple(report["moved_by"]))
+            return (x, *rest, also_active(problem, cons, float(x), report["moved_by"]))
         part = sweep(tasks, actuator, r[idx], cons, lower, upper, one)
         for key in ("x", "e9", "e8", "v", "t", "u", "p", "feasible"):
             out.setdefault(key, np.zeros(K, dtype=part[key].dtype))[idx] = part[key]

@@ -171,11 +171,9 @@ def _run_true(req):
     if not abs(kernel - value) <= 1e-9 * scale + 1e-300:
         raise SolverError(f"the true-model solver's energy {value!r} J differs from eq. 8 evaluated by the model "
                           f"{kernel!r} J", "inconsistent")
-    from .true_limits import active_limits
+    from .true_limits import also_active
 
-    # active: at its bound, resting against a limit whose friction-kept value jumps there (true_limits), or a
-    # limit that the optimum without the peak limits breaks (eq. 8 is not convex: it moved the design)
-    active = active_limits(problem, req.constraints, float(x)) + report["moved_by"]
+    active = also_active(problem, req.constraints, float(x), report["moved_by"])  # beyond those at their bound
     return SpringDesign(LinearSpring._trusted(float(x)), req.objective.labels, kernel, table, "exact",
                         "piecewise-quadratic (eq. 8)", "optimal", elapsed, req.tasks, req.actuator,
                         None if problem.flat else True, constraint_list=req.constraints, scales=req.scales,

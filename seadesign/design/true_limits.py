@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["active_limits", "conflicts"]
+__all__ = ["active_limits", "also_active", "conflicts"]
 
 
 def conflicts(feasible, names, lower, upper):
@@ -74,3 +74,26 @@ def active_limits(problem, constraints, alpha) -> tuple:
                 out.append(con.name)
                 break
     return tuple(out)
+
+
+def also_active(problem, constraints, alpha, moved_by) -> tuple:
+    """The limits a true-model design reports active beyond those at their bound (one rule for every path).
+
+    A limit that the optimum without the peak limits breaks moved the design (eq. 8 is not
+    convex, so it need not hold with equality at the optimum); once some limit moved it, one it
+    rests against where its friction-kept value jumps (:func:`active_limits`) is active too. An
+    optimum that no peak limit moved rests against none of them.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        The scenarios of a linear spring.
+    constraints : list of Constraint
+        The limits.
+    alpha : float
+        The design's compliance [rad/(N·m)].
+    moved_by : tuple of str
+        :func:`~seadesign.design.true_model.solve_checked`'s ``report["moved_by"]``.
+    """
+    moved = tuple(moved_by)
+    return moved + active_limits(problem, constraints, alpha) if moved else ()
