@@ -372,10 +372,12 @@ def test_the_uniformity_message_names_the_worst_step():
 
 
 def test_a_step_off_by_exactly_the_uniformity_bound_is_accepted():
-    """electrical_energy_per_cycle: kills ``>=`` in the uniformity test (72). With Δt = 10 000 s the bound
-    1e-4·Δt rounds to exactly 1.0 s, and steps of 10 001, 9 999 and 10 000 s deviate by exactly 1.0 s from the
-    mean: at the bound, accepted. One cycle of 40 000 s holds the four samples: E = Δt Σ i v = 4e4 J."""
-    t = np.array([0.0, 10001.0, 20000.0, 30000.0])
-    assert 1e-4 * 10000.0 == 1.0  # the bound is exact (asserted, not assumed)
-    np.testing.assert_allclose(energy.electrical_energy_per_cycle(t, np.ones(4), np.ones(4), 2.5e-5), [4.0e4],
-                               rtol=1e-12)
+    """electrical_energy_per_cycle: kills ``>=`` in the uniformity test (72). With Δt = 10 000/2¹⁴ s the bound
+    1e-4·Δt rounds to exactly 2⁻¹⁴ s, and steps of 10 001, 9 999 and 10 000 (/2¹⁴ s, all exact in binary)
+    deviate by exactly 2⁻¹⁴ s from the mean: at the bound, accepted. One cycle (f = 1/(4Δt)) holds the four
+    samples: E = Δt Σ i v = 4Δt. (A tiny f would make ``/ f`` in the cycle count, mutant 99, loop for ever.)"""
+    dt = 10000.0 / 2**14
+    t = np.array([0.0, 10001.0, 20000.0, 30000.0]) / 2**14
+    assert 1e-4 * dt == 2.0**-14  # the bound is exact (asserted, not assumed)
+    np.testing.assert_allclose(energy.electrical_energy_per_cycle(t, np.ones(4), np.ones(4), 1 / (4 * dt)),
+                               [4 * dt], rtol=1e-12)
