@@ -281,8 +281,29 @@ EQUATION_CUT_JS = r"""() => Array.from(document.querySelectorAll('mjx-container[
     .map(c => c.innerText.replace(/\s+/g, '').slice(0, 40))"""
 
 
+#: Table header cells hidden under another element (e.g. a sticky sidebar over a full-width table) once
+#: the table is scrolled to the top of the window; a cell scrolled out of its own scroll box is not hidden.
+COVERED_JS = r"""() => { const out = [];
+  for (const t of Array.from(document.querySelectorAll('table.sd-table'))) {
+    const r0 = t.getBoundingClientRect(); window.scrollTo(0, window.scrollY + r0.top - 120);
+    const box = (t.closest('.sd-table-wrap') || t).getBoundingClientRect();
+    for (const th of Array.from(t.querySelectorAll('thead th'))) {
+      const r = th.getBoundingClientRect(); if (!r.width) continue;
+      const x = r.left + r.width / 2, y = r.top + Math.min(r.height / 2, 10);
+      if (x < Math.max(0, box.left) || x > Math.min(window.innerWidth, box.right) || y < 0 || y > window.innerHeight)
+        continue;
+      const e = document.elementFromPoint(x, y);
+      if (!e || !(e === th || th.contains(e)))
+        out.push((t.caption ? t.caption.innerText.slice(0, 40) : '') + ': "' + th.innerText.slice(0, 30) + '" under '
+                 + (e ? e.tagName.toLowerCase() + '.' + String(e.className).split(' ')[0] : 'nothing'));
+    } }
+  window.scrollTo(0, 0);
+  return out; }"""
+
+
 def _reading_checks(page, rel):
     problems = [f"{rel}: a word broken across lines: {w!r}" for w in page.evaluate(BROKEN_WORDS_JS)]
+    problems += [f"{rel}: a table header hidden: {c}" for c in page.evaluate(COVERED_JS)]
     problems += [f"{rel}: text overflows its box: {o}" for o in page.evaluate(OVERFLOW_TEXT_JS)]
     problems += [f"{rel}: code cell shown without the teaching tag: {c!r}" for c in page.evaluate(VISIBLE_CODE_JS)]
     problems += [f"{rel}: a word of the project's history: {h!r}" for h in page.evaluate(HISTORY_JS)]

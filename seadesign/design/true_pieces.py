@@ -1,7 +1,7 @@
 r"""Eq. 8's pieces from per-trajectory prefix sums: for one actuator, or for many gear ratios at once.
 
 With the standstill windows of :mod:`~seadesign.design.true_model` sorted (their order does not
-depend on the actuator, :class:`~seadesign.design.true_model._Windows`), eq. 8 of a linear spring
+depend on the actuator), eq. 8 of a linear spring
 is :math:`a_2\alpha^2 + a_{1,k}\alpha + a_{0,k}` in state ``k`` (``k`` events passed). Sample *i*'s
 Coulomb sign changes by :math:`-b_i` at each of its two events (:math:`b_i` its sign below the
 window), so with :math:`\mu_i = \mu_t + \lambda|\tau_{l,i}|` (:math:`\lambda = c_l/r`) and the
@@ -71,7 +71,13 @@ class EventSums:
 
     def products(self, rows):
         """``(Q, H)`` as nested lists: the sums of products of the rows' channels (``rows @ G @ rows.T``) and of
-        each with ``s0`` and ``|τ_l| s0`` (``rows @ h.T``); kept for the last few actuators' rows."""
+        each with ``s0`` and ``|τ_l| s0`` (``rows @ h.T``); kept for the last few actuators' rows.
+
+        Parameters
+        ----------
+        rows : ndarray, shape (4, 5)
+            One actuator's channel rows (:func:`start_sums`'s ``rows``); kept by identity.
+        """
         for kept, value in self._products:
             if kept is rows:
                 return value
@@ -81,7 +87,14 @@ class EventSums:
 
     def rows(self, load: bool) -> np.ndarray:
         r"""The per-event channels ``(C, 2m)``: :math:`bX` (5 rows) and :math:`\kappa`; with ``load`` also
-        :math:`b|\tau_l|X`, :math:`\kappa|\tau_l|`, :math:`\kappa\tau_l^2` (13 rows)."""
+        :math:`b|\tau_l|X`, :math:`\kappa|\tau_l|`, :math:`\kappa\tau_l^2` (13 rows).
+
+        Parameters
+        ----------
+        load : bool
+            Whether the Coulomb level depends on the load torque (a direction-dependent gear): the
+            channels weighted by :math:`|\tau_l|` are then added.
+        """
         bx = self.X[:, self.ev] * self.b
         parts = [bx, self.kappa[None, :]]
         if load:
@@ -90,7 +103,13 @@ class EventSums:
         return np.concatenate(parts)
 
     def prefix(self, load: bool) -> np.ndarray:
-        """The prefix sums of :meth:`rows` over the sorted events, ``(C, 2m + 1)`` starting at 0 (cached)."""
+        """The prefix sums of :meth:`rows` over the sorted events, ``(C, 2m + 1)`` starting at 0 (cached).
+
+        Parameters
+        ----------
+        load : bool
+            As for :meth:`rows`.
+        """
         P = self._prefix.get(load)
         if P is None:
             E = self.rows(load)
@@ -314,7 +333,7 @@ def sweep(tasks, actuator, r, cons, lower, upper, one_ratio):
     dict
         ``"x"``, ``"value"`` (the solver's eq. 8), ``"feasible"``, ``"conflicts"``, ``"also_active"``
         (``one_ratio``'s, empty for a ratio solved on its bounds) and the fields of
-        :func:`_checked_columns` (each limit's value by name among them), per ratio.
+        ``_checked_columns`` (each limit's value by name among them), per ratio.
     """
     K = r.size
     hi_bound = math.inf if upper is None else float(upper)
