@@ -59,6 +59,10 @@ def main(quick: bool = False) -> None:
     t_fl = median_time(lambda: gear_ratio_sweep(traj, act, ratios, objective="energy_frictionless", **lim3), 3)
     print(f"gear sweep, {K} ratios, peak velocity, torque and voltage: eq. 9 {1e3 * t_e9:.1f} ms, "
           f"objective='energy_frictionless' {1e3 * t_fl:.1f} ms: {t_fl / t_e9:.2f}x (goal: batch speed, <= 2x)")
+    for obj in ("rms_velocity", "peak_velocity"):  # one minimiser for every ratio, clipped to each interval
+        t_v = median_time(lambda: gear_ratio_sweep(traj, act, ratios, objective=obj, **lim3), 3)
+        print(f"gear sweep, {K} ratios, same limits, objective={obj!r}: {1e3 * t_v:.1f} ms: {t_v / t_e9:.2f}x eq. 9's "
+              "(goal: batch speed, <= 2x)")
     print(f"{'workload':34s} {'eq. 9 [ms]':>11s} {'true [ms]':>10s} {'true/eq.9':>10s}  goal")
     for name, c, t, goal, _ in rows:
         verdict = (f"<= {goal:g}x: {'met' if t / c <= goal else 'NOT met'}" if goal is not None

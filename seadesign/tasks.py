@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 
 from ._checks import MAX_MAGNITUDE, as_array, as_int, as_nonnegative, as_positive
-from .design.batch import design_gear_ratios
+from .design.batch import SWEEP_OBJECTIVES, design_gear_ratios
 from .design import FEASIBILITY_RTOL, InfeasibleDesignError, Task, constraint_values, design_spring
 from .model import (_check, electrical_power_w_kernel, eq1_torque_nm, eq5_voltage_v, eq7_motor_velocity,
                     motor_acceleration, standstill_threshold_rad_per_s)
@@ -294,8 +294,10 @@ def gear_ratio_sweep(traj, actuator: ActuatorParams, gear_ratios, motors: dict |
     """Optimal spring at each gear ratio (and motor), with the exact solvers.
 
     Linear springs, and nonlinear ones (``segments=m``), with peak limits and the elongation limit
-    are designed for every ratio at once (:func:`~seadesign.design.batch.design_gear_ratios`);
-    other arguments run :func:`~seadesign.design.design_spring` ratio by ratio.
+    are designed for every ratio at once (:func:`~seadesign.design.batch.design_gear_ratios`;
+    for a linear spring on the stand-in also with ``objective="energy_frictionless"``,
+    ``"rms_velocity"`` or ``"peak_velocity"``); other arguments run
+    :func:`~seadesign.design.design_spring` ratio by ratio.
 
     Parameters
     ----------
@@ -334,9 +336,10 @@ def gear_ratio_sweep(traj, actuator: ActuatorParams, gear_ratios, motors: dict |
                 "min_compliance_rad_per_nm", "max_compliance_rad_per_nm", "weights", "segments", "breakpoints_nm",
                 "model", "objective"}
     vectorised = (set(design_kw) <= batch_kw and design_kw.get("velocity_norm", "peak") == "peak"
-                  and design_kw.get("objective", "energy") in ("energy", "energy_frictionless")
-                  and not (design_kw.get("objective") == "energy_frictionless"
-                           and (design_kw.get("segments", 1) != 1 or "breakpoints_nm" in design_kw)))
+                  and design_kw.get("objective", "energy") in SWEEP_OBJECTIVES
+                  and not (design_kw.get("objective", "energy") != "energy"
+                           and (design_kw.get("segments", 1) != 1 or "breakpoints_nm" in design_kw
+                                or design_kw.get("model", "convex") == "true")))
     true_model = design_kw.get("model", "convex") == "true"
     rows = []
     for name, act in motors.items():

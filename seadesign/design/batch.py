@@ -96,6 +96,10 @@ def _interval_columns(slope, offset, bound):
     return np.max(lo, axis=0), np.min(hi, axis=0)
 
 
+#: The objectives a gear sweep runs at batch speed (linear springs on the stand-in for all but ``"energy"``).
+SWEEP_OBJECTIVES = ("energy", "energy_frictionless", "rms_velocity", "peak_velocity")
+
+
 def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=None, max_velocity_rad_per_s=None,
                        max_elongation_rad=None, max_torque_nm=None, max_voltage_v=None, max_current_a=None,
                        min_compliance_rad_per_nm: float | None = None, max_compliance_rad_per_nm=None, segments: int = 1,
@@ -129,10 +133,14 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
         :mod:`~seadesign.design.separable` for the ratios whose elongation limit binds.
     breakpoints_nm : array_like, optional
         The segments' torque breakpoints [N·m] (default: equal widths over the torque range and zero).
-    objective : {"energy", "energy_frictionless"}, default "energy"
+    objective : {"energy", "energy_frictionless", "rms_velocity", "peak_velocity"}, default "energy"
         Eq. 9, or eq. 9 with the Coulomb terms dropped (:math:`\\mu_t = 0`, as
         :func:`~seadesign.design.design_spring`'s ``objective="energy_frictionless"``) minimised;
-        the reported energies are the actuator's own either way (linear springs, ``model="convex"``).
+        or a norm of the motor velocity (eq. 7), which is the gear ratio times a function of the
+        compliance alone, so its minimiser :math:`\\alpha^*` is one for every ratio and the
+        optimum at a ratio is :math:`\\alpha^*` clipped to that ratio's feasible interval (the
+        objective is convex in the compliance). The reported energies are the actuator's own
+        either way (linear springs, ``model="convex"``).
     model : {"convex", "true"}, default "convex"
         ``"true"``: eq. 8 with every limit with friction kept, the exact design of
         :mod:`~seadesign.design.true_model` at each ratio (linear springs; a direction-dependent gear
@@ -151,11 +159,12 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
         raise ValueError(f"gear_ratios must be positive, got {gear_ratios!r}")
     if model not in ("convex", "true"):
         raise ValueError(f"model must be 'convex' or 'true', got {model!r}")
-    if objective not in ("energy", "energy_frictionless"):
-        raise ValueError(f"objective must be 'energy' or 'energy_frictionless' in a gear sweep, got {objective!r}")
+    if objective not in SWEEP_OBJECTIVES:
+        raise ValueError(f"objective must be one of {SWEEP_OBJECTIVES} in a gear sweep, got {objective!r}")
     frictionless = objective == "energy_frictionless"
-    if frictionless and (model == "true" or as_int("segments", segments, minimum=1) != 1 or breakpoints_nm is not None):
-        raise ValueError("design_gear_ratios(objective='energy_frictionless') designs linear springs on the stand-in "
+    if objective != "energy" and (model == "true" or as_int("segments", segments, minimum=1) != 1
+                                  or breakpoints_nm is not None):
+        raise ValueError(f"design_gear_ratios(objective={objective!r}) designs linear springs on the stand-in "
                          "(model='convex', segments=1)")
     if model == "true":
         limits = dict(max_velocity_rad_per_s=max_velocity_rad_per_s, max_elongation_rad=max_elongation_rad,
@@ -238,8 +247,15 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
     order = np.argsort(z, kind="stable")
     z, w = z[order], (np.concatenate(ws) if ws else np.zeros(0))[order]
     cum, cwz = np.concatenate(([0.0], np.cumsum(w))), np.concatenate(([0.0], np.cumsum(w * z)))
-    # the frictionless objective: the same quadratic without the kinks (μ_t = 0 in eq. 9's Coulomb terms)
-    x = argmin_sorted_batch(a2, a1, z, np.zeros_like(cum) if frictionless else cum, r, lo, np.maximum(lo, hi))
+    if objective in ("rms_velocity", "peak_velocity"):  # r times a function of α: one minimiser, clipped per ratio
+        from .core import design_spring
+
+        star = design_spring(tasks, actuator.replace(gear_ratio=float(r[0])), objective=objective,
+                             min_compliance_rad_per_nm=lower,
+                             max_compliance_rad_per_nm=None if math.isinf(upper) else upper).compliance_rad_per_nm
+        x = np.clip(star, lo, np.maximum(lo, hi))
+    else:  # the frictionless objective: the same quadratic without the kinks (μ_t = 0 in eq. 9's Coulomb terms)
+        x = argmin_sorted_batch(a2, a1, z, np.zeros_like(cum) if frictionless else cum, r, lo, np.maximum(lo, hi))
     x = np.where(feasible, x, np.nan)
     xf = np.where(feasible, x, 0.0)
     # Σ r w|x - z| from the cumulative sums: the kinks below x count x - z, the others z - x
