@@ -296,7 +296,7 @@ def gear_ratio_sweep(traj, actuator: ActuatorParams, gear_ratios, motors: dict |
     Linear springs, and nonlinear ones (``segments=m``), with peak limits and the elongation limit
     are designed for every ratio at once (:func:`~seadesign.design.batch.design_gear_ratios`;
     for a linear spring on the stand-in also with ``objective="energy_frictionless"``,
-    ``"rms_velocity"`` or ``"peak_velocity"``); other arguments run
+    ``"rms_velocity"`` or ``"peak_velocity"`` and with ``max_rms_current_a``); other arguments run
     :func:`~seadesign.design.design_spring` ratio by ratio.
 
     Parameters
@@ -333,13 +333,14 @@ def gear_ratio_sweep(traj, actuator: ActuatorParams, gear_ratios, motors: dict |
         raise ValueError(f"gear_ratios must be positive, got {gear_ratios!r}")
     motors = motors or {"actuator": actuator}
     batch_kw = {"max_velocity_rad_per_s", "max_elongation_rad", "max_torque_nm", "max_voltage_v", "max_current_a",
-                "min_compliance_rad_per_nm", "max_compliance_rad_per_nm", "weights", "segments", "breakpoints_nm",
-                "model", "objective"}
+                "max_rms_current_a", "min_compliance_rad_per_nm", "max_compliance_rad_per_nm", "weights", "segments",
+                "breakpoints_nm", "model", "objective"}
+    linear_stand_in = (design_kw.get("segments", 1) == 1 and "breakpoints_nm" not in design_kw
+                       and design_kw.get("model", "convex") != "true")
     vectorised = (set(design_kw) <= batch_kw and design_kw.get("velocity_norm", "peak") == "peak"
                   and design_kw.get("objective", "energy") in SWEEP_OBJECTIVES
-                  and not (design_kw.get("objective", "energy") != "energy"
-                           and (design_kw.get("segments", 1) != 1 or "breakpoints_nm" in design_kw
-                                or design_kw.get("model", "convex") == "true")))
+                  and (linear_stand_in or (design_kw.get("objective", "energy") == "energy"
+                                           and design_kw.get("max_rms_current_a") is None)))
     true_model = design_kw.get("model", "convex") == "true"
     rows = []
     for name, act in motors.items():

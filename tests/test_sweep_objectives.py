@@ -62,3 +62,57 @@ def test_a_velocity_objective_on_the_true_model_or_a_nonlinear_spring_is_refused
         design_gear_ratios(KNEE, ACT, RATIOS, objective="peak_velocity", segments=4)
     with pytest.raises(ValueError, match="objective must be one of"):
         design_gear_ratios(KNEE, ACT, RATIOS, objective="power")
+
+
+def _rms_current(act, a):
+    """Eq. 1's friction-free motor current by hand, its RMS over the cycle [A]."""
+    r = act.gear_ratio
+    qm = r * (KNEE.velocity_rad_per_s - a * KNEE.torque_rate_nm_per_s)
+    qdd = r * (KNEE.acceleration_rad_per_s2 - a * KNEE.torque_accel_nm_per_s2)
+    tau_m = act.inertia_kg_m2 * qdd + act.viscous_nm_s_per_rad * qm - KNEE.torque_nm / (r * act.gear_efficiency)
+    return float(np.sqrt(np.mean((tau_m / act.torque_constant_nm_per_a) ** 2)))
+
+
+@pytest.mark.parametrize("factor", [None, 1.02, 1.10])
+def test_an_rms_current_limit_in_a_sweep_is_design_springs_at_every_ratio(factor):
+    """The batch interval of the RMS current against design_spring per ratio, and eq. 1's current by hand.
+
+    ``factor`` scales the least RMS current of the designs without the limit (None: the rating, True): a little
+    above 1 the limit moves or excludes the designs of the ratios that draw more.
+    """
+    free = gear_ratio_sweep(KNEE, ACT, RATIOS, **LIMITS)
+    least = min(_rms_current(ACT.replace(gear_ratio=float(r)), 1e-3 * c)
+                for r, c, ok in zip(RATIOS, free.compliance_mrad_per_nm, free.feasible) if ok)
+    bound = True if factor is None else factor * least
+    lim = dict(LIMITS, max_rms_current_a=bound)
+    sweep = gear_ratio_sweep(KNEE, ACT, RATIOS, **lim)
+    seen = {True: 0, False: 0}
+    for k, r in enumerate(RATIOS):
+        act = ACT.replace(gear_ratio=float(r))
+        try:
+            d = design_spring(KNEE, act, **lim)
+        except InfeasibleDesignError:
+            assert not sweep.feasible[k]
+            seen[False] += 1
+            continue
+        seen[True] += 1
+        assert sweep.feasible[k]
+        assert 1e-3 * sweep.compliance_mrad_per_nm[k] == pytest.approx(d.compliance_rad_per_nm, rel=1e-9, abs=1e-15)
+        i_bound = act.continuous_torque_nm / act.torque_constant_nm_per_a if bound is True else bound
+        assert _rms_current(act, 1e-3 * sweep.compliance_mrad_per_nm[k]) <= i_bound * (1 + 1e-9)
+    assert seen[True] > 0
+    if factor is not None:  # the limit acts: some design moved, or some ratio the others allow is excluded
+        moved = np.sum(free.feasible & sweep.feasible
+                       & ~np.isclose(sweep.compliance_mrad_per_nm, free.compliance_mrad_per_nm, rtol=1e-6))
+        assert moved + (seen[False] - (~free.feasible).sum()) > 0
+
+
+def test_an_rms_current_limit_is_refused_where_it_is_not_vectorised():
+    with pytest.raises(ValueError, match="max_rms_current_a=.*vectorised for linear springs on the stand-in"):
+        design_gear_ratios(KNEE, ACT, RATIOS, max_rms_current_a=6.0, model="true")
+    # the sweep takes design_spring per ratio there instead, and agrees with it
+    s = gear_ratio_sweep(KNEE, ACT, [18.0, 20.0, 22.0], model="true", max_rms_current_a=True,
+                         max_velocity_rad_per_s=True)
+    d = design_spring(KNEE, ACT.replace(gear_ratio=18.0), model="true", max_rms_current_a=True,
+                      max_velocity_rad_per_s=True)
+    assert 1e-3 * s.compliance_mrad_per_nm[0] == pytest.approx(d.compliance_rad_per_nm, rel=1e-12)

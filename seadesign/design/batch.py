@@ -33,9 +33,11 @@ from ..energy import _coulomb_weights, eq9_quadratic_sums
 from ..model import _power, _sign, motor_affine  # the package-internal (unchecked) kernels of eqs. 1 and 8
 from ..parameters import ActuatorParams
 from .constraints import ElongationLimit, VelocityLimit, sample_intervals
+from .drive_limits import RmsCurrentLimit
 from .core import build_constraints
 from .errors import InfeasibleDesignError, SolverError
 from .exact import argmin_sorted_batch, argmin_sorted_ranges
+from .intervals import quadratic_sublevel
 from .problem import as_tasks, compliance_bounds, normalised, resolve_breakpoints
 from .report import FEASIBILITY_RTOL
 from .segmentation import segmentation
@@ -102,7 +104,7 @@ SWEEP_OBJECTIVES = ("energy", "energy_frictionless", "rms_velocity", "peak_veloc
 
 def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=None, max_velocity_rad_per_s=None,
                        max_elongation_rad=None, max_torque_nm=None, max_voltage_v=None, max_current_a=None,
-                       min_compliance_rad_per_nm: float | None = None, max_compliance_rad_per_nm=None, segments: int = 1,
+                       max_rms_current_a=None, min_compliance_rad_per_nm: float | None = None, max_compliance_rad_per_nm=None, segments: int = 1,
                        breakpoints_nm=None, model: str = "convex", objective: str = "energy") -> BatchDesigns:
     """The energy-optimal linear spring (eq. 9) at every gear ratio at once, vectorised over the ratios.
 
@@ -124,6 +126,11 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
         As for :func:`~seadesign.design.design_spring` (peak velocity; friction neglected in torque and voltage).
     max_current_a : float, optional
         Peak motor current [A], friction neglected (as for :func:`~seadesign.design.design_spring`).
+    max_rms_current_a : float or True, optional
+        RMS motor current [A] of every task, friction neglected (as for
+        :func:`~seadesign.design.design_spring`): at each ratio the mean of :math:`i_m^2` is a
+        convex quadratic in the compliance, so the limit is one interval per ratio (linear springs
+        on the stand-in).
     min_compliance_rad_per_nm, max_compliance_rad_per_nm : float, optional
         Compliance bounds [rad/(N·m)]; the lower one by default as for
         :func:`~seadesign.design.design_spring` (0 linear, a small floor for a nonlinear spring).
@@ -166,6 +173,10 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
                                   or breakpoints_nm is not None):
         raise ValueError(f"design_gear_ratios(objective={objective!r}) designs linear springs on the stand-in "
                          "(model='convex', segments=1)")
+    if max_rms_current_a is not None and (model == "true" or as_int("segments", segments, minimum=1) != 1
+                                          or breakpoints_nm is not None):
+        raise ValueError("design_gear_ratios(max_rms_current_a=...) is vectorised for linear springs on the stand-in "
+                         "(model='convex', segments=1); design other cases with design_spring per ratio")
     if model == "true":
         limits = dict(max_velocity_rad_per_s=max_velocity_rad_per_s, max_elongation_rad=max_elongation_rad,
                       max_torque_nm=max_torque_nm, max_voltage_v=max_voltage_v, max_current_a=max_current_a)
@@ -184,7 +195,8 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
     upper = np.inf if upper is None else upper
     cons = build_constraints(actuator.replace(gear_ratio=float(r[0])), max_velocity_rad_per_s=max_velocity_rad_per_s,
                              max_elongation_rad=max_elongation_rad, max_torque_nm=max_torque_nm,
-                             max_voltage_v=max_voltage_v, max_current_a=max_current_a)
+                             max_voltage_v=max_voltage_v, max_current_a=max_current_a,
+                             max_rms_current_a=max_rms_current_a)
     if any(isinstance(con, VelocityLimit) and con.p != math.inf for con in cons):
         raise ValueError("design_gear_ratios supports a peak velocity limit only (velocity_norm='peak')")
     b = resolve_breakpoints(tasks, as_int("segments", segments, minimum=1), breakpoints_nm)
@@ -229,6 +241,11 @@ def design_gear_ratios(traj, actuator: ActuatorParams, gear_ratios, *, weights=N
                 ext = max(abs(float(tr.torque_nm.min())), abs(float(tr.torque_nm.max())))
                 lo_c, hi_c = (-np.inf, con.bound / ext) if ext > 0 else (-np.inf, np.inf)
                 lo_c, hi_c = np.full(K, lo_c), np.full(K, hi_c)
+            elif isinstance(con, RmsCurrentLimit):  # mean i² <= I², a convex quadratic in α per ratio
+                kt = actuator.torque_constant_nm_per_a
+                i1, i0 = tau.slope / kt, tau.offset / kt  # the current's slope and offset, a column per ratio
+                lo_c, hi_c = quadratic_sublevel(np.mean(i1 * i1, axis=0), 2.0 * np.mean(i1 * i0, axis=0),
+                                                np.mean(i0 * i0, axis=0), con.bound ** 2)
             else:  # a per-sample limit: its own affine part, here with a column per ratio
                 part = con.sample_bounds(SimpleNamespace(parts=parts, actuator=actuator))
                 lo_c, hi_c = _interval_columns(part.slope, part.offset, con.bound)
@@ -375,6 +392,8 @@ def _checked(states, cons, actuator, r, feasible, conflicts, compliance, e9, out
         for con in cons:  # the feasibility check every design passes (friction neglected, as the constraints are)
             if isinstance(con, ElongationLimit):
                 val = val_f = elongation
+            elif isinstance(con, RmsCurrentLimit):  # this task's RMS current, friction neglected and kept
+                val, val_f = np.sqrt(np.mean(tau0 * tau0, axis=0)) / kt, np.sqrt(np.mean(tau_f * tau_f, axis=0)) / kt
             elif con.part is None:  # the peak current: the friction-free torque over k_t
                 val, val_f = peak_tau0 / kt, with_friction["torque"] / kt
             else:
