@@ -59,6 +59,9 @@ def main(quick: bool = False) -> None:
     t_fl = median_time(lambda: gear_ratio_sweep(traj, act, ratios, objective="energy_frictionless", **lim3), 3)
     print(f"gear sweep, {K} ratios, peak velocity, torque and voltage: eq. 9 {1e3 * t_e9:.1f} ms, "
           f"objective='energy_frictionless' {1e3 * t_fl:.1f} ms: {t_fl / t_e9:.2f}x (goal: batch speed, <= 2x)")
+    t_rms = median_time(lambda: gear_ratio_sweep(traj, act, ratios, max_rms_current_a=True, **lim3), 3)
+    print(f"gear sweep, {K} ratios, same limits and the RMS current: {1e3 * t_rms:.1f} ms: {t_rms / t_e9:.2f}x eq. 9's "
+          "without it (goal: batch speed, <= 2x)")
     for obj in ("rms_velocity", "peak_velocity"):  # one minimiser for every ratio, clipped to each interval
         t_v = median_time(lambda: gear_ratio_sweep(traj, act, ratios, objective=obj, **lim3), 3)
         print(f"gear sweep, {K} ratios, same limits, objective={obj!r}: {1e3 * t_v:.1f} ms: {t_v / t_e9:.2f}x eq. 9's "
