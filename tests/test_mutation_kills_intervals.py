@@ -307,7 +307,7 @@ def test_minimize_pieces_with_a_sublevel():
     # decreasing there, the end 0.75 wins: 0.5625 - 1.5 = -0.9375; the end 0 (value 0) breaks the sublevel
     sub = (0.0, -np.ones(7), np.zeros(7), -0.5)
     a0 = A0.copy()
-    a0[0] = -0.95  # then the end 0 would be -0.95, lower than -0.9375 + (-0.95): it must be refused
+    a0[0] = -0.95  # shifts piece 0 only: the answer is -0.9375 - 0.95 (the end 0, at -0.95, breaks the sublevel)
     x, v, k = minimize_pieces(BREAKS, _state, 1.0, A1, a0, np.array([0.0]), np.array([0.75]), sublevels=[sub])
     # (the end 0.75 ties with the piece's point 0.75 - 7.5e-13 within the 1e-12 relative tolerance: slope -0.5
     # there, 3.75e-13 apart; the smaller compliance is returned)
@@ -347,7 +347,7 @@ def test_minimize_pieces_linear_pieces():
 
     x, v, k = minimize_pieces(b, state, 0.0, a1, a0, np.array([0.0]), np.array([INF]))
     assert k == 1 and x == 2.0 - 2e-12 and v == pytest.approx(-2.0 + 2e-12, abs=1e-15)
-    # on (-inf, 5] piece 0 decreases towards -inf (slope +1 at -inf... x -> -inf gives -inf): refused
+    # on (-inf, 5] piece 0 (value x) decreases without bound as x -> -inf: refused
     with pytest.raises(ValueError, match="^the energy decreases without bound as the compliance grows: give max_compliance_rad_per_nm$"):
         minimize_pieces(b, state, 0.0, a1, a0, np.array([-INF]), np.array([5.0]))
     # the last piece decreasing to +inf: refused
@@ -381,7 +381,7 @@ def test_minimize_pieces_ties_take_the_smallest_compliance():
     x, v, k = minimize_pieces(np.empty(0), zero, 1.0, np.zeros(1), np.zeros(1), np.array([-1.0, 1.0]),
                               np.array([-1.0, 1.0]))
     assert (x, v) == (-1.0, 1.0)
-    # (x - 1)(x - 3) + 1 ... on [0, 4] with breakpoint 2: piece 0 x² - 2x + 1 (vertex 1, value 0),
+    # on [0, 4] with breakpoint 2: piece 0 x² - 2x + 1 (vertex 1, value 0),
     # piece 1 x² - 6x + 9 (vertex 3, value 0): a tie, the smaller 1 wins (fast path and general path)
     b = np.array([2.0])
 
@@ -419,8 +419,8 @@ def test_minimize_pieces_fast_path_first_and_last_pieces_on_the_interval():
     a1[2] = -7.0
     x, v, k = minimize_pieces(BREAKS, _state, 1.0, a1, A0, np.array([0.0]), np.array([3.7]))
     assert (x, k) == (3.5, 2) and v == pytest.approx(-12.25, rel=1e-15)
-    # the vertex inside the first piece of the interval: a1 = -2.6 on piece 0 -> vertex 1.3 beyond 1 ... piece 0
-    # ends at 1, so use piece 1 starting inside: [1.2, 3.7], a1[1] = -3.2 -> vertex 1.6: 2.56 - 5.12 + 5 = 2.44
+    # the vertex inside the first piece of the interval: [1.2, 3.7] starts inside piece 1, a1[1] = -3.2 ->
+    # vertex 1.6: 2.56 - 5.12 + 5 = 2.44 (piece 2 made x², at least 4)
     a1 = A1.copy()
     a1[1], a1[2] = -3.2, 0.0
     x, v, k = minimize_pieces(BREAKS, _state, 1.0, a1, A0, np.array([1.2]), np.array([3.7]))
@@ -495,8 +495,7 @@ def test_minimize_rows_vertex_inside_and_breakpoint_ends():
 
 
 def test_minimize_rows_isolated_point_and_nothing():
-    # the single point 2 (a breakpoint): its own state 5: 4 - 12 ... row 0: 4 + 0·2 - 100 = -96; row 1:
-    # 8 - 16 - 100 = -108
+    # the single point 2 (a breakpoint): its own state 5; row 0: 4 + 0·2 - 100 = -96; row 1: 8 - 16 - 100 = -108
     x, v = minimize_rows(BREAKS, _state, ROWS_A2, ROWS_A1, ROWS_A0, 2.0, 2.0)
     np.testing.assert_array_equal(x, [2.0, 2.0])
     np.testing.assert_array_equal(v, [-96.0, -108.0])
@@ -513,8 +512,8 @@ def test_minimize_rows_unbounded_above_and_ties():
     # [0, inf): row 0 as on [0, 5]; row 1 as well (the piece (4, inf) has its vertex 2 below: 4⁺ value 0)
     x, v = minimize_rows(BREAKS, _state, ROWS_A2, ROWS_A1, ROWS_A0, 0.0, INF)
     assert x[0] == 2.0 - 2e-12 and x[1] == 2.0 - 2e-12
-    # a tie between the vertex 1 of piece 0 ((x - 1)²) and the vertex 3 of piece 2 ((x - 3)²) with piece 1 high:
-    # the smaller, 1 ... piece 0 is (-inf, 1): use breaks (2,) here
+    # breaks (2,): a tie between the vertex 1 of piece 0 ((x - 1)²) and the vertex 3 of piece 1 ((x - 3)²):
+    # the smaller, 1; with piece 1 lower by 1e-6 (far above the 1e-12 tolerance), 3
     b = np.array([2.0])
 
     def st(x):
