@@ -681,3 +681,11 @@ def test_minimize_pieces_fast_path_ties_are_relative_near_zero():
     # earlier piece is 5e-13 higher, no tie at 0: (0.5, 0, 1)
     a1, a0 = np.array([1.0, -1.0, 0.0]), np.array([0.25 + 5e-13, 0.25, 0.0])
     assert minimize_pieces(b, st, 1.0, a1, a0, np.array([-1.0]), np.array([1.0])) == (0.5, 0.0, 1)
+
+
+def test_quadratic_sublevel_of_an_infinite_level_is_the_whole_line_for_a_convex_quadratic_too():
+    # x² <= inf holds everywhere (before the fix: c0/q = -inf/-inf gave (nan, nan), and minimize_pieces would drop
+    # every piece); the finite levels beside it are untouched: x² <= 4 is [-2, 2]
+    lo, hi = quadratic_sublevel(np.array([1.0, 1.0]), np.array([0.0, 0.0]), np.array([0.0, 0.0]),
+                                np.array([np.inf, 4.0]))
+    assert list(lo) == [-INF, -2.0] and list(hi) == [INF, 2.0]

@@ -143,7 +143,9 @@ def quadratic_sublevel(c2, c1, c0, level):
         # linear (c2 = 0): c1 α + c0 <= 0
         lin_lo = np.where(c1 < 0, -c0 / np.where(c1 != 0, c1, 1.0), np.where((c1 == 0) & (c0 > 0), np.inf, -np.inf))
         lin_hi = np.where(c1 > 0, -c0 / np.where(c1 != 0, c1, 1.0), np.where((c1 == 0) & (c0 > 0), -np.inf, np.inf))
-    return np.where(quad, qlo, lin_lo), np.where(quad, qhi, lin_hi)
+    lo, hi = np.where(quad, qlo, lin_lo), np.where(quad, qhi, lin_hi)
+    everywhere = np.isposinf(level) & np.ones_like(c0, dtype=bool)  # no finite quadratic reaches an infinite level
+    return np.where(everywhere, -np.inf, lo), np.where(everywhere, np.inf, hi)
 
 
 def minimize_pieces(breaks, state_of_point, a2, a1, a0, set_lo, set_hi, sublevels=(), inside=None):
