@@ -227,7 +227,7 @@ def minimize_pieces(breaks, state_of_point, a2, a1, a0, set_lo, set_hi, sublevel
         return None
     value = a2 * cand_x * cand_x + a1[cand_k] * cand_x + a0[cand_k]
     best = float(np.min(value))
-    tie = value <= best + 1e-12 * max(abs(best), 1e-300) + 1e-300
+    tie = value <= _tie_level(best)
     j = int(np.flatnonzero(tie)[np.argmin(cand_x[tie])])
     xb, kb = float(cand_x[j]), int(cand_k[j])
     return xb, float(value[j]), kb
@@ -289,7 +289,7 @@ def minimize_rows(breaks, state_of_point, a2, a1, a0, lo: float, hi: float):
         return np.full(K, np.nan), np.full(K, np.nan)
     cx, cv = np.concatenate(cand_x, axis=1), np.concatenate(cand_v, axis=1)
     best = cv.min(axis=1)
-    tie = cv <= (best + 1e-12 * np.maximum(np.abs(best), 1e-300) + 1e-300)[:, None]
+    tie = cv <= _tie_level(best)[:, None]
     pick = np.argmin(np.where(tie, cx, np.inf), axis=1)
     rows = np.arange(K)
     return cx[rows, pick], cv[rows, pick]
@@ -349,13 +349,14 @@ def _minimize_interval(breaks, state_of_point, a2, a1, a0, lo, hi, inside):
             xj = lj + step if xj <= lj else rj - step if xj >= rj else xj
             x[j], v[j] = xj, a2 * xj * xj + c1 * xj + float(b0[j])
         best = min(best, float(v.min()))
-        tie = v <= best + 1e-12 * max(abs(best), 1e-300) + 1e-300
+        tie = v <= _tie_level(best)
         j = int(tie.argmax())
         if tie[j]:  # the candidates follow the pieces' order: the first tie is the smallest
             cands.append((float(x[j]), float(v[j]), kl + j))
     if not cands:
         return None
-    return min((c for c in cands if c[1] <= best + 1e-12 * max(abs(best), 1e-300) + 1e-300), key=lambda c: c[0])
+    level = _tie_level(best)
+    return min((c for c in cands if c[1] <= level), key=lambda c: c[0])
 
 def _pieces_in(breaks, set_lo, set_hi):
     """The open elementary intervals of the pieces inside the set: ``(left, right, state)`` of each non-empty one.
@@ -374,6 +375,11 @@ def _pieces_in(breaks, set_lo, set_hi):
     left, right = np.maximum(pl, set_lo[j]), np.minimum(pr, set_hi[j])
     ok = right > left
     return left[ok], right[ok], k[ok]
+
+
+def _tie_level(best):
+    """The largest value that ties with ``best`` (1e-12 relative, for rounding); ties go to the smallest compliance."""
+    return best + 1e-12 * np.maximum(np.abs(best), 1e-300) + 1e-300
 
 
 def _meets(sublevels, k, x) -> np.ndarray:
