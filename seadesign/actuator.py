@@ -53,6 +53,7 @@ from .parameters import ActuatorParams
 from .selection import pareto_mask  # re-exported: the one implementation (validated, O(n log n))
 
 __all__ = ["design_actuator", "Selection", "LIMITS", "SIZE_MEASURES", "pareto_mask", "hour_winding_temperature_c",
+           "mix_rms_current_a",
            "candidate_actuator"]
 
 #: The limits :func:`design_actuator` can apply, each taken from the motor record.
@@ -125,8 +126,21 @@ def _limits_for(m: Motor, act: ActuatorParams, limits, inductance: bool, extra: 
     return kw, applied
 
 
-def _rms_current_mix(tasks, act, spring) -> float:
-    """Time-weighted RMS motor current of the activity mix, Coulomb friction kept [A]."""
+def mix_rms_current_a(tasks, act, spring) -> float:
+    """Time-weighted RMS motor current of an activity mix, Coulomb friction kept [A].
+
+    Each task counts by its share of cycles times its cycle's duration: the winding heats with
+    the mean of :math:`i_m^2` over the time spent, not over the cycles.
+
+    Parameters
+    ----------
+    tasks : list of Task
+        The activities with their weights (shares of cycles).
+    act : ActuatorParams
+        The actuator of tasks that carry none.
+    spring : LinearSpring, PiecewiseLinearSpring or float
+        The series spring (a number is a linear compliance [rad/(N·m)]).
+    """
     num = den = 0.0
     for t in tasks:
         i = motor_current_a(t.trajectory, t.actuator or act, spring, friction=True)
@@ -219,7 +233,7 @@ def _one(m: Motor, r: float, tasks, base: dict, limits, inductance, extra, segme
                energy_j=(d.energy_exact_j if model == "true" else d.energy_convex_j) / wsum,
                energy_convex_j=d.energy_convex_j / wsum,
                energy_exact_j=d.energy_exact_j / wsum, energy_no_regen_j=d.energy_no_regen_j / wsum,
-               rms_current_a=_rms_current_mix(tasks, act, d.spring),
+               rms_current_a=mix_rms_current_a(tasks, act, d.spring),
                peak_velocity_rad_per_s=d.peak_velocity_rad_per_s, method=d.method, _design=d)
     return row
 
