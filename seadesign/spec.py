@@ -33,6 +33,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ._spec_formats import csv_rows, jsonable, markdown
+
 __all__ = ["spec_sheet", "SpecSheet"]
 
 #: What the true model (``model="true"``) constrains where the stand-in neglects the Coulomb friction.
@@ -80,19 +82,19 @@ class SpecSheet:
         indent : int, default 2
             Spaces per indentation level.
         """
-        return json.dumps(_jsonable(self.data), indent=indent, ensure_ascii=False, allow_nan=False)
+        return json.dumps(jsonable(self.data), indent=indent, ensure_ascii=False, allow_nan=False)
 
     def to_csv(self) -> str:
         """The sheet as CSV rows ``section,item,quantity,value,unit``."""
         buf = io.StringIO()
         w = csv.writer(buf, lineterminator="\n")
         w.writerow(["section", "item", "quantity", "value", "unit"])
-        w.writerows(_rows(self.data))
+        w.writerows(csv_rows(self.data))
         return buf.getvalue()
 
     def to_markdown(self) -> str:
         """The sheet as a Markdown page."""
-        return _markdown(self.data)
+        return markdown(self.data)
 
     def figure(self, path=None):
         """Torque–deflection curve and the motor's speed–torque plane (matplotlib); saved to ``path`` if given.
@@ -438,135 +440,6 @@ def _headline(d) -> str:
     return (f"{motor}gear ratio {d['gearbox']['gear_ratio']:g}: {what}; {e['eq8_exact_j']:.4g} J per cycle (eq. 8) "
             f"against {e['rigid_eq8_exact_j']:.4g} J rigid, saving {e['saving_eq8_exact_pct']:.3g} %{m}; winding "
             f"{th['winding_after_duration_c']:.4g} °C after {th['duration_s']:g} s ({ok})")
-
-
-# ----------------------------------------------------------------------------- formats
-
-def _jsonable(x):
-    if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, (np.bool_, bool, np.integer)):
-        return bool(x) if isinstance(x, (np.bool_, bool)) else int(x)
-    if isinstance(x, (float, np.floating)):
-        return float(x) if math.isfinite(x) else None
-    if isinstance(x, np.ndarray):
-        return _jsonable(x.tolist())
-    return x
-
-
-def _unit_of(key: str) -> str:
-    from .units import unit_of
-
-    unit = unit_of(key) or ("%" if key.endswith("_pct") else "")
-    for a, b in (("**2", "²"), ("**0.5", "^½"), ("*", "·"), ("ohm", "Ω"), ("degC", "°C")):
-        unit = unit.replace(a, b)
-    return unit
-
-
-def _rows(d):
-    for key in ("spring", "energy", "thermal", "gearbox", "actuator", "solver", "certificate"):
-        for k, v in (d.get(key) or {}).items():
-            if isinstance(v, dict):
-                continue
-            yield [key, "", k, json.dumps(_jsonable(v), ensure_ascii=False) if isinstance(v, list) else _jsonable(v),
-                   _unit_of(k)]
-    for r in d["limits"]:
-        for k in ("value_with_friction", "bound", "margin_pct", "constrained_value"):
-            yield ["limits", r["limit"], k, _jsonable(r[k]), "%" if k == "margin_pct" else r["unit"]]
-    for r in d["tasks"]:
-        for k, v in r.items():
-            if k != "task":
-                yield ["tasks", r["task"], k, _jsonable(v), _unit_of(k)]
-    if d.get("motor"):
-        for f, src in d["motor"]["sources"].items():
-            yield ["motor", d["motor"]["name"], f"source of {f}", src, ""]
-
-
-def _f(x, digits=4):
-    if x is None:
-        return "–"
-    if isinstance(x, bool):
-        return "yes" if x else "no"
-    if isinstance(x, (int, np.integer)):
-        return str(x)
-    if isinstance(x, float) and not math.isfinite(x):
-        return "∞" if x > 0 else "−∞"
-    return f"{x:.{digits}g}" if isinstance(x, (float, np.floating)) else str(x)
-
-
-def _table(header, rows) -> list:
-    out = ["| " + " | ".join(header) + " |", "|" + "|".join(" --- " for _ in header) + "|"]
-    out += ["| " + " | ".join(_f(c) for c in r) + " |" for r in rows]
-    return out + [""]
-
-
-def _markdown(d) -> str:
-    sp, e, th, s = d["spring"], d["energy"], d["thermal"], d["solver"]
-    lines = [f"# Spec sheet ({d['kind']})", "", f"**{d['headline']}**", "", "## Spring", ""]
-    if sp["type"] == "linear":
-        lines += _table(["quantity", "value", "unit"], [["stiffness", sp["stiffness_nm_per_rad"], "N·m/rad"],
-                                                        ["compliance", sp["compliance_mrad_per_nm"], "mrad/(N·m)"]])
-    else:
-        b = sp["breakpoints_nm"]
-        lines += [f"{sp['segments']} segments, {sp['rigid_segments']} rigid.", ""]
-        lines += _table(["segment", "torque from [N·m]", "to [N·m]", "compliance [mrad/(N·m)]", "stiffness [N·m/rad]"],
-                        [[k + 1, b[k], b[k + 1], 1e3 * a, kk] for k, (a, kk) in
-                         enumerate(zip(sp["compliances_rad_per_nm"], sp["stiffnesses_nm_per_rad"]))])
-    lines += [f"## Energy per {e['per']}", ""]
-    lines += _table(["energy", "design [J]", "rigid [J]", "saving [%]"],
-                    [["eq. 8 (exact)", e["eq8_exact_j"], e["rigid_eq8_exact_j"], e["saving_eq8_exact_pct"]],
-                     ["eq. 9 (convex)", e["eq9_convex_j"], e["rigid_eq9_convex_j"], e["saving_eq9_convex_pct"]],
-                     ["eq. 8 without regeneration", e["no_regen_j"], e["rigid_no_regen_j"], e["saving_no_regen_pct"]]])
-    if len(d["tasks"]) > 1:
-        lines += _table(["task", "weight", "eq. 8 [J]", "eq. 9 [J]", "no regen. [J]", "rigid eq. 8 [J]"],
-                        [[r["task"], r["weight"], r["energy_exact_j"], r["energy_convex_j"], r["energy_no_regen_j"],
-                          r["rigid_energy_exact_j"]] for r in d["tasks"]])
-    lines += ["## Limits (peaks with Coulomb friction kept, worst task)", ""]
-    lines += _table(["quantity", "value", "bound", "margin [%]", "unit", "bound from", "designed on"],
-                    [[r["quantity"], r["value_with_friction"], r["bound"], r["margin_pct"], r["unit"],
-                      r["bound_source"], r["constrained"]] for r in d["limits"]])
-    ok = {True: "pass", False: "**FAIL**", None: "no maximum given"}
-    lines += ["## Winding temperature (eq. 6)", ""]
-    lines += _table(["quantity", "value", "unit"],
-                    [["RMS current (mix, friction kept)", th["rms_current_a"], "A"],
-                     [f"winding after {_f(th['duration_s'])} s", th["winding_after_duration_c"], "°C"],
-                     ["winding at steady state", th["winding_steady_c"], "°C"],
-                     ["maximum winding temperature", th["max_winding_c"], "°C"],
-                     ["after the duration", ok[th["pass"]], ""], ["at steady state", ok[th["pass_steady"]], ""]])
-    lines += [f"Thermal network: {th['thermal_source']}; ambient {_f(th['ambient_c'])} °C.", ""]
-    g = d["gearbox"]
-    lines += ["## Motor and gearbox", ""]
-    if d.get("motor"):
-        m = d["motor"]
-        lines += [f"{m['manufacturer']} {m['model']} (`{m['name']}`" + (f", {m['file']}" if m.get("file") else "")
-                  + f"); gear ratio {_f(g['gear_ratio'])}, efficiency {_f(g['gear_efficiency'])}, Coulomb friction "
-                  f"{_f(g['coulomb_nm'])} N·m (motor side).", ""]
-        srcs = sorted(set(m["sources"].values()))
-        lines += ["Datasheet sources:", ""] + [f"- {s_}" for s_ in srcs] + [""]
-    else:
-        lines += [f"Gear ratio {_f(g['gear_ratio'])}, efficiency {_f(g['gear_efficiency'])}, Coulomb friction "
-                  f"{_f(g['coulomb_nm'])} N·m (motor side); motor: no catalogue record given (no datasheet source).", ""]
-    lines += _table(["actuator parameter", "value", "unit"],
-                    [[k, v, _unit_of(k)] for k, v in d["actuator"].items()])
-    if d.get("selection"):
-        sel = d["selection"]
-        lines += ["## Selection", "", f"{sel['feasible_candidates']} of {sel['candidates']} candidates feasible; "
-                  f"winner {sel['winner']}; reported {sel['reported_motor']}.", ""]
-        if sel["best_per_motor"]:
-            cols = list(sel["best_per_motor"][0])
-            lines += _table(cols, [[r[c] for c in cols] for r in sel["best_per_motor"]])
-    c = d["certificate"]
-    lines += ["## Solver and certificate", "",
-              f"{s['method']}/{s['solver']} {s['status']} in {1e3 * s['solve_time_s']:.3g} ms; objective "
-              f"{s['objective']} = {_f(s['objective_value'])}; unique optimum: {_f(s['optimum_unique'])}; active "
-              f"constraints: {', '.join(s['active_constraints']) or 'none'}.", "",
-              f"All constraints met to rtol {c['feasibility_rtol']:g}: {_f(c['all_constraints_met'])} ({c['checked']}); "
-              f"tightest: {c['tightest_constraint'] or '–'} at {_f(c['tightest_ratio'])} of its bound.", ""]
-    if d.get("notes"):
-        lines += ["## Notes", ""] + [f"- {n}" for n in d["notes"]] + [""]
-    return "\n".join(lines)
 
 
 def _figure(sheet, plt):

@@ -162,8 +162,10 @@ def test_modified_gait_file_is_refused(tmp_path, monkeypatch):
     shutil.copytree(data.gait_dir(), folder)
     with open(folder / "run_Novacheck.csv", "a") as fh:
         fh.write("\n")
-    monkeypatch.setattr(data, "gait_dir", lambda: folder)
-    monkeypatch.setattr(data, "load_gait_manifest", lambda folder_=None: json.loads((folder / "manifest.json").read_text()))
+    from seadesign import gait_data  # where data.gait looks its folder and manifest up
+
+    monkeypatch.setattr(gait_data, "gait_dir", lambda: folder)
+    monkeypatch.setattr(gait_data, "load_gait_manifest", lambda folder_=None: json.loads((folder / "manifest.json").read_text()))
     data.gait("walk_Winter")  # untouched file loads
     with pytest.raises(data.GaitDataError, match="run_Novacheck.csv was modified"):
         data.gait("run_Novacheck")
