@@ -254,7 +254,7 @@ def test_zero_torque_gives_the_rigid_design():
 
 @pytest.mark.parametrize("kwargs, match", [
     (dict(model="exact"), "model must be 'convex'"),
-    (dict(model="true", segments=4), "designs linear springs"),
+    (dict(model="true", segments=4, max_power_w=10.0), "does not cover max_power_w"),
     (dict(model="true", objective="rms_velocity"), "objective='energy'"),
     (dict(model="true", max_power_w=10.0), "does not cover max_power_w"),
     (dict(model="true", method="cvxpy"), "not a convex program"),

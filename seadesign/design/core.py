@@ -295,8 +295,12 @@ def design_spring(
         exactly), minimised exactly for a linear spring by
         :mod:`~seadesign.design.true_model` (peak velocity, RMS velocity, elongation, torque,
         peak and RMS current, voltage without inductance; several tasks, weights and
-        tolerances; ``objective="energy"``). Either way the result reports both energies and
-        every limit with friction kept (:attr:`SpringDesign.limits_with_friction`).
+        tolerances; ``objective="energy"``), and for eq. 10's nonlinear spring (``segments > 1``)
+        by :mod:`~seadesign.design.true_segments` (peak velocity, torque, current, voltage
+        without inductance, elongation, RMS current and velocity, winding temperature), which returns its best spring with a certified lower bound on the
+        optimum (:attr:`SpringDesign.certificate`; ``status`` ``"optimal"`` when the gap is at
+        rounding level, else ``"bounded"`` with the gap). Either way the result reports both
+        energies and every limit with friction kept (:attr:`SpringDesign.limits_with_friction`).
     knots : int or array_like, optional
         A spring whose compliance is continuous in torque
         (:class:`~seadesign.springs_continuous.ContinuousSpring`, hat functions on these torque

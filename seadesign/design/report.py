@@ -100,7 +100,14 @@ class SpringDesign:
         constant load torque: every compliance gives the same value) and the
         returned spring is the tie-break, the *smallest* feasible compliance;
         ``True`` when the objective is strictly convex; ``None`` when not known.
+    certificate : SegmentCertificate or None
+        For eq. 10's nonlinear spring on the true model (``segments > 1, model="true"``): the
+        design's eq. 8, a lower bound on every spring of those segments that meets the limits with
+        friction kept, and the gap (:class:`~seadesign.design.true_segments.SegmentCertificate`);
+        ``status`` is ``"optimal"`` when the gap is at rounding level, else ``"bounded"``. None otherwise.
     """
+
+    certificate = None
 
     def __init__(self, spring, objective: dict, objective_value: float, constraints: dict, method: str, solver: str,
                  status: str, solve_time_s: float, tasks, actuator, optimum_unique=None, *, constraint_list=(),

@@ -31,7 +31,7 @@ from typing import Callable
 import numpy as np
 
 from ..springs import LinearSpring, PiecewiseLinearSpring
-from .errors import SolverError
+from .errors import InfeasibleDesignError, SolverError
 from .problem import DesignProblem
 from .report import FEASIBILITY_RTOL, SpringDesign, constraint_table, violations
 
@@ -152,8 +152,7 @@ def _covers_true(req):
     from . import true_model
 
     if req.segments != 1 or req.breakpoints is not None:
-        return (f"model='true' designs linear springs (segments=1); got segments={req.segments}: a nonlinear "
-                "spring is designed on the paper's stand-in (model='convex') and reported by eq. 8")
+        return f"a linear spring (segments=1); got segments={req.segments}"
     if req.aggregate != "sum":
         return f"model='true' takes aggregate='sum', got aggregate={req.aggregate!r}"
     return true_model.covers(req.objective, req.constraints)
@@ -178,6 +177,48 @@ def _run_true(req):
                         "piecewise-quadratic (eq. 8)", "optimal", elapsed, req.tasks, req.actuator,
                         None if problem.flat else True, constraint_list=req.constraints, scales=req.scales,
                         model="true", also_active=active)
+
+
+def _covers_true_segments(req):
+    from . import true_segments
+
+    if req.segments == 1 and req.breakpoints is None:
+        return "a nonlinear spring (segments > 1)"
+    if req.aggregate != "sum":
+        return f"model='true' takes aggregate='sum', got aggregate={req.aggregate!r}"
+    return true_segments.covers(req.objective, req.constraints)
+
+
+def _run_true_segments(req):
+    from . import separable, true_segments
+    from .true_model import evaluate_with_friction
+
+    t0 = time.perf_counter()
+    problem = DesignProblem(req.tasks, req.actuator, req.segments, req.breakpoints, req.scales, "sum")
+    start = None  # the paper's stand-in optimum (eq. 9, limits with friction neglected): a start if it meets them kept
+    standin = DesignProblem(req.tasks, req.actuator, req.segments, req.breakpoints, req.scales, "sum")
+    if separable.applies(standin, req.objective, req.constraints):
+        try:
+            start = separable.solve(standin, req.objective, req.constraints, req.lower, req.upper)[0]
+        except (InfeasibleDesignError, SolverError):
+            start = None
+    alpha, cert = true_segments.solve(problem, req.constraints, req.lower, req.upper, start)
+    spring = PiecewiseLinearSpring._trusted(req.breakpoints, alpha)
+    weights = [sc.weight for sc in problem.scenarios]
+    table, energy, magnitude = evaluate_with_friction(req.tasks, req.actuator, req.constraints, spring, req.scales,
+                                                      weights=weights)
+    elapsed = time.perf_counter() - t0
+    check_returned(table, float(np.min(alpha)), float(np.max(alpha)), req.lower, req.upper,
+                   "true model (segments)")
+    if not abs(energy - cert.energy_j) <= 1e-9 * magnitude + 1e-300:
+        raise SolverError(f"the segment solver's energy {cert.energy_j!r} J differs from eq. 8 evaluated by the "
+                          f"model {energy!r} J", "inconsistent")
+    status = "optimal" if cert.certified_optimal else "bounded"
+    d = SpringDesign(spring, req.objective.labels, energy, table, "bounded",
+                     "Lagrangian dual bound + exact coordinate descent (eq. 8)", status, elapsed, req.tasks,
+                     req.actuator, None, constraint_list=req.constraints, scales=req.scales, model="true")
+    d.certificate = cert
+    return d
 
 
 # ---------------------------------------------------------------------------- the paper's stand-in
@@ -305,6 +346,7 @@ SOLVERS = (
     Solver("continuous compliance (true model, local)", "true", "local", _covers_continuous, _run_continuous, True),
     Solver("continuous compliance (stand-in QP)", "convex", "exact", _covers_continuous, _run_continuous, True),
     Solver("true model (linear)", "true", "exact", _covers_true, _run_true),
+    Solver("true model (eq. 10 segments, dual bound)", "true", "bounded", _covers_true_segments, _run_true_segments),
     Solver("one-pass linear", "convex", "exact", _covers_one_pass_linear, _run_one_pass_linear),
     Solver("one-pass nonlinear", "convex", "exact", _covers_one_pass_nonlinear, _run_one_pass_nonlinear),
     Solver("exact linear", "convex", "exact", _covers_exact_linear, _run_exact_linear),
