@@ -101,6 +101,13 @@ def _windows_by_hand(tr, scale):
     return np.sort(np.concatenate((z - half, z + half)))
 
 
+def _enters_by_hand(tr):
+    """The entering ends z_i − θ/(r|τ̇_i|) in sample order."""
+    qd, td = tr.velocity_rad_per_s, tr.torque_rate_nm_per_s
+    i = td != 0
+    return qd[i] / td[i] - 1e-9 * np.max(np.abs(qd)) / np.abs(td[i])
+
+
 def _check_pieces(tr, act, a2, a1, a0, w, scale=1.0):
     pos = _windows_by_hand(tr, scale)
     assert a1.shape == a0.shape == (pos.size + 1,)
@@ -241,12 +248,14 @@ def _grid_check(trs, weights, act, lower, upper, x, value, limit=None):
 @pytest.mark.parametrize("act", [ACT, LOADED], ids=["table I", "c_l"])
 def test_sweep_free_optimum_against_a_grid(act):
     tr = _traj()
-    r = np.array([5.0, 30.0, 50.0, 140.0])
+    r = np.array([5.0, 30.0, 50.0, 100.0, 140.0])
     tasks = normalised(as_tasks(tr))
     for lower, upper in [(0.0, 0.1), (-0.05, 0.03), (0.01, 0.01)]:
         out = sweep(tasks, act, r, [], lower, upper, _never)
-        assert out["feasible"].tolist() == [True] * 4
-        assert out["conflicts"] == [()] * 4 and out["also_active"] == [()] * 4
+        assert out["feasible"].tolist() == [True] * 5
+        assert out["conflicts"] == [()] * 5 and out["also_active"] == [()] * 5
+        if upper == 0.1:  # at r = 100 the optimum is the infimum just below sample 0's standstill window
+            assert 0.0 < 0.04 - 1.2e-9 / 20 - out["x"][3] <= 1e-13
         for k, g in enumerate(r):
             one = act.replace(gear_ratio=float(g))
             x = out["x"][k]
@@ -280,23 +289,27 @@ def test_sweep_several_tasks_against_a_grid():
             assert out["e9"][k] == pytest.approx(e9, rel=1e-9)
 
 
+def _long(n=2000):
+    t = np.arange(n) / n
+    w = 2 * np.pi
+    return LoadTrajectory(t, np.sin(w * t), w * np.cos(w * t), -w * w * np.sin(w * t), 20 * np.sin(w * t + 0.4),
+                          20 * w * np.cos(w * t + 0.4), -20 * w * w * np.sin(w * t + 0.4), periodic=True)
+
+
 def test_sweep_many_ratios_in_blocks():
-    """More ratios than one block of ``sweep`` (40 000 // 15 = 2666): every ratio solved on its bounds."""
-    tr = _traj()
-    r = np.linspace(5.0, 200.0, 2700)
-    out = sweep(normalised(as_tasks(tr)), ACT, r, [], 0.0, 0.1, _never)
+    """More ratios than one block of ``sweep``: 4000 window ends, 40 000 // 4001 = 9 ratios per block."""
+    tr = _long()
+    assert _windows_by_hand(tr, 1.0).size == 4000
+    r = np.linspace(5.0, 200.0, 30)
+    out = sweep(normalised(as_tasks(tr)), LOADED, r, [], 0.0, 0.1, _never)
     assert np.all(out["feasible"]) and np.all((out["x"] >= 0.0) & (out["x"] <= 0.1))
-    for k in (0, 1, 2665, 2666, 2667, 2699):
-        _grid_check([tr], [1.0], ACT.replace(gear_ratio=float(r[k])), 0.0, 0.1, out["x"][k], out["value"][k])
+    for k in (0, 9, 18, 29):
+        _grid_check([tr], [1.0], LOADED.replace(gear_ratio=float(r[k])), 0.0, 0.1, out["x"][k], out["value"][k])
 
 
 def test_checked_columns_in_blocks_and_every_limit():
     """``_checked_columns`` over more columns than one block (1e6 // n), each limit's value by brute force."""
-    n = 2000
-    t = np.arange(n) / n
-    w = 2 * np.pi
-    tr = LoadTrajectory(t, np.sin(w * t), w * np.cos(w * t), -w * w * np.sin(w * t), 20 * np.sin(w * t + 0.4),
-                        20 * w * np.cos(w * t + 0.4), -20 * w * w * np.sin(w * t + 0.4), periodic=True)
+    tr = _long()
     K = 1201  # 500 columns per block
     rng = np.random.default_rng(3)
     r = rng.uniform(5.0, 150.0, K)
@@ -314,6 +327,16 @@ def test_checked_columns_in_blocks_and_every_limit():
         assert out["max_voltage_v"][k] == pytest.approx(at["u"][0], rel=1e-9)
         assert out["max_torque_nm"][k] == pytest.approx(at["t"][0], rel=1e-9)
         assert out["max_current_a"][k] == pytest.approx(at["t"][0] / 0.14, rel=1e-9)
+    # compliances inside the hand-made trajectory's standstill windows, half way between z_i and an end: sign 0
+    hand = _traj()
+    i = TD != 0
+    z, half = QD[i] / TD[i], 1.2e-9 / np.abs(TD[i])
+    for g in (5.0, 100.0):
+        xs = np.concatenate((z - 0.5 * half, z + 0.5 * half))
+        cols = _checked_columns(normalised(as_tasks(hand)), LOADED, np.full(xs.size, g), xs, [])
+        at = ref(hand, LOADED.replace(gear_ratio=g), xs)
+        for key in ("e8", "mag", "t", "u", "p"):
+            assert np.allclose(cols[key], at[key], rtol=1e-9, atol=0), key
     with pytest.raises(TypeError, match="^RmsCurrentLimit$"):
         _checked_columns(normalised(as_tasks(tr)), LOADED, r[:2], x[:2], [RmsCurrentLimit(1.0)])
 
@@ -401,10 +424,13 @@ def test_sweep_refuses_an_inconsistent_or_infeasible_general_design():
     r = np.array([5.0, 160.0])
     tasks = normalised(as_tasks(tr))
     cons = [VelocityLimit(1e-9)]
-    one_ratio, _ = _fake(0.02, value_factor=1.0 + 1e-6, table={cons[0].name: (5e-10, 1e-9)}, tr=tr, r=r)
-    with pytest.raises(SolverError, match=re.escape("at gear ratio 5 the true-model solver's eq. 8 differs from the "
+    def second_off(k):  # the second ratio's value 1e-6 off: the first ratio named is the second
+        at = ref(tr, ACT.replace(gear_ratio=float(r[k])), np.array([0.02]))
+        return 0.02, at["e8"][0] * (1.0 + 1e-6 * k), {cons[0].name: (5e-10, 1e-9)}, at["e8"][0], at["mag"][0]
+
+    with pytest.raises(SolverError, match=re.escape("at gear ratio 160 the true-model solver's eq. 8 differs from the "
                                                     "model's")) as exc:
-        sweep(tasks, ACT, r, cons, 0.0, 0.1, one_ratio)
+        sweep(tasks, ACT, r, cons, 0.0, 0.1, second_off)
     assert exc.value.status == "inconsistent" and str(exc.value).startswith("design_gear_ratios: ")
     # within the tolerance 1e-9 of the magnitude: accepted
     one_ratio, _ = _fake(0.02, value_factor=1.0 + 1e-13, table={cons[0].name: (5e-10, 1e-9)}, tr=tr, r=r)
@@ -439,3 +465,78 @@ def test_sweep_empty_bounds_and_a_concave_energy_go_to_the_general_path():
     one_ratio, calls = _fake(0.02, tr=conc, r=r)
     out = sweep(normalised(as_tasks(conc)), ACT, r, [], 0.0, 0.1, one_ratio)
     assert calls == [0, 1] and out["x"].tolist() == [0.02, 0.02]
+
+
+def test_sweep_tolerances_met_with_equality():
+    """The consistency test |e8 − value| <= 1e-9·mag + 1e-300 and the limits' bound·(1 + FEASIBILITY_RTOL), each met
+    with equality (``one_ratio`` here reports e8, its magnitude and the table itself)."""
+    from seadesign.design.report import FEASIBILITY_RTOL
+
+    tr = _traj()
+    r = np.array([5.0, 160.0])
+    tasks = normalised(as_tasks(tr))
+    cons = [VelocityLimit(1e-9)]
+    edge = 1e-9 * (1 + FEASIBILITY_RTOL)
+    for e8, value in [(0.0, 0.0), (0.0, 1e-300)]:
+        def one_ratio(k, e8=e8, value=value):
+            return 0.02, value, {cons[0].name: (edge, 1e-9)}, e8, 0.0
+
+        out = sweep(tasks, ACT, r, cons, 0.0, 0.1, one_ratio)
+        assert out["feasible"].all() and out["value"].tolist() == [value, value]
+        assert out[cons[0].name].tolist() == [edge, edge]
+
+
+def test_sweep_limit_met_with_equality_on_the_bounds():
+    """At r = 5 the free optimum is the lower bound 0, where the peak velocity is r·max|q̇_l| = 5·1.2: a limit equal
+    to it is met there, and the general path is not needed."""
+    tr = _traj()
+    cons = [VelocityLimit(5.0 * 1.2)]
+    out = sweep(normalised(as_tasks(tr)), ACT, np.array([5.0]), cons, 0.0, 0.1, _never)
+    assert out["x"].tolist() == [0.0] and out["feasible"].tolist() == [True]
+    assert out[cons[0].name].tolist() == [5.0 * 1.2]
+
+
+def test_sweep_small_and_zero_quadratic_coefficient():
+    """Torque rates 1000 times smaller: eq. 8's α² coefficient is below 1 but positive, still solved on the bounds;
+    no torque rate at all: eq. 8 does not depend on α (a2 = 0), which goes to the general path."""
+    r = np.array([5.0, 50.0])
+    small = _traj(td=TD * 1e-3, tdd=TDD * 1e-3)
+    tasks = normalised(as_tasks(small))
+    for act in (ACT, LOADED):
+        rows = _ratio_rows(act, r)[:, [0, 1, 4, 5]]
+        S = EventSums(small, true_model._windows(small, act, 1.0))
+        a2, _, _ = start_sums(S, rows, act.coulomb_nm, act.gear_load_coulomb_fraction / r,
+                              act.motor_constant_nm_per_sqrt_w ** 2, small.dt_s)
+        assert np.all((a2 > 0) & (a2 < 1))
+        out = sweep(tasks, act, r, [], 0.0, 0.1, _never)
+        for k, g in enumerate(r):
+            _grid_check([small], [1.0], act.replace(gear_ratio=float(g)), 0.0, 0.1, out["x"][k], out["value"][k])
+    still = _traj(td=np.zeros(10), tdd=np.zeros(10))
+    one_ratio, calls = _fake(0.02, tr=still, r=r)
+    out = sweep(normalised(as_tasks(still)), ACT, r, [], 0.0, 0.1, one_ratio)
+    assert calls == [0, 1] and out["x"].tolist() == [0.02, 0.02]
+
+
+@pytest.mark.parametrize("second", ["other", "same"])
+def test_structure_states_of_several_tasks(second):
+    """``_structure`` of two tasks: the merged ends sorted, and the state at x is the number of ends below x plus
+    the entering ends at x (windows closed), counted here from the two tasks' ends by hand."""
+    from seadesign.design.true_pieces import _structure
+
+    tr1 = _traj()
+    tr2 = _traj(qd=QD[::-1] * 1.3, td=np.roll(TD, 3) * 0.7) if second == "other" else _traj()
+    tasks = normalised(as_tasks([tr1, tr2], weights=[7.0, 3.0]))
+    pos, sop, P, sums, weights, folded = _structure(tasks, LOADED, True)
+    assert folded and weights == pytest.approx([0.7 * tr1.dt_s, 0.3 * tr2.dt_s], rel=1e-15)
+    ends = [_windows_by_hand(t, 1.0) for t in (tr1, tr2)]
+    allends = np.sort(np.concatenate(ends))
+    enters = np.concatenate([_enters_by_hand(t) for t in (tr1, tr2)])
+    assert np.array_equal(pos, allends) and P.shape == (13, 29) and np.all(P[:, 0] == 0.0)
+    probe = np.concatenate((pos, 0.5 * (pos[1:] + pos[:-1]), [pos[0] - 1.0, pos[-1] + 1.0]))
+    want = np.array([np.sum(allends < x) + np.sum(enters == x) for x in probe])
+    assert np.array_equal(sop(probe), want)
+    assert np.sum(want[: pos.size] > np.searchsorted(pos, pos[: pos.size], side="left")) >= 14  # enters counted
+    # one task: its own windows, the weight kept out of the prefix sums
+    pos1, sop1, P1, _, w1, folded1 = _structure(normalised(as_tasks(tr1)), LOADED, True)
+    assert not folded1 and np.array_equal(pos1, ends[0]) and w1 == [tr1.dt_s]
+    assert np.array_equal(sop1(pos1), [np.sum(ends[0] < x) + np.sum(enters[:7] == x) for x in pos1])
