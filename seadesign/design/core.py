@@ -297,10 +297,12 @@ def design_spring(
         peak and RMS current, voltage without inductance; several tasks, weights and
         tolerances; ``objective="energy"``), and for eq. 10's nonlinear spring (``segments > 1``)
         by :mod:`~seadesign.design.true_segments` (peak velocity, torque, current, voltage
-        without inductance, elongation, RMS current and velocity, winding temperature), which returns its best spring with a certified lower bound on the
-        optimum (:attr:`SpringDesign.certificate`; ``status`` ``"optimal"`` when the gap is at
-        rounding level, else ``"bounded"`` with the gap). Either way the result reports both
-        energies and every limit with friction kept (:attr:`SpringDesign.limits_with_friction`).
+        without inductance, elongation, RMS current and velocity, winding temperature), which
+        returns its best spring with a certified lower bound on the optimum (the result's
+        ``certificate``, a :class:`~seadesign.design.true_segments.SegmentCertificate`;
+        ``status`` ``"optimal"`` when the gap is at rounding level, else ``"bounded"``).
+        Either way the result reports both energies and every limit with friction kept
+        (:attr:`SpringDesign.limits_with_friction`).
     knots : int or array_like, optional
         A spring whose compliance is continuous in torque
         (:class:`~seadesign.springs_continuous.ContinuousSpring`, hat functions on these torque
