@@ -2348,6 +2348,534 @@ def test_cli_runner_round2(tmp_path, stub_papermill):
                  tmp_path / "o", names=(key,), check=REFUSE)
 
 
+# ----------------------------------------------------------------------------------------------- actuator / drive limits
+# Expected answers from outside the code under test: eq. 1/5/7/8 written out again with a compliance grid
+# (tests/test_true_model.py's reference and brute_force), eq. 1 without its Coulomb term and eq. 9 written out
+# below (the drive limits of the convex model), eq. 6's closed form and its matrix exponential, a periodic
+# derivative by numpy's FFT, and the motor records read as their documentation says.
+from test_true_model import brute_force, reference  # noqa: E402 - eq. 1/5/7/8 again, and a grid over compliance
+
+from seadesign import actuator as actsel  # noqa: E402
+from seadesign.design import drive_limits  # noqa: E402
+
+#: eq. 6's copper coefficient that thermal_from_motor documents as its default [1/K]
+COPPER_ALPHA = 0.00393
+
+
+def _elastic_traj(seed, n=200, period=1.0, stiffness=150.0, scale=1.0):
+    """A periodic load of harmonics 1-3, partly elastic (a spring of about 1/stiffness helps), analytic derivatives."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(n) * period / n
+    ch = np.zeros((6, n))  # q, q', q'', noise, noise', noise''
+    for k in (1, 2, 3):
+        w = 2 * np.pi * k / period
+        for row, amp in ((0, rng.uniform(0.05, 0.25) / k), (3, rng.uniform(1.0, 5.0) / k)):
+            p = rng.uniform(0, 2 * np.pi)
+            ch[row] += amp * np.sin(w * t + p)
+            ch[row + 1] += amp * w * np.cos(w * t + p)
+            ch[row + 2] -= amp * w**2 * np.sin(w * t + p)
+    tau = scale * (stiffness * ch[:3] + ch[3:])
+    return LoadTrajectory(t, ch[0], ch[1], ch[2], tau[0], tau[1], tau[2], periodic=True, label=f"elastic {seed}")
+
+
+def _ref_free_current(tr, act, alpha):
+    """Eq. 1 without the Coulomb term (the drive limits of the convex model) / k_t, and eq. 7's q̇_m.
+
+    Samples along axis 0, compliances ``alpha`` along axis 1 [A], [rad/s]. Constant gear efficiency only.
+    """
+    a = np.atleast_1d(np.asarray(alpha, dtype=float))[None, :]
+    r = act.gear_ratio
+    dq = r * (tr.velocity_rad_per_s[:, None] - tr.torque_rate_nm_per_s[:, None] * a)
+    ddq = r * (tr.acceleration_rad_per_s2[:, None] - tr.torque_accel_nm_per_s2[:, None] * a)
+    tau_m = act.inertia_kg_m2 * ddq + act.viscous_nm_s_per_rad * dq - tr.torque_nm[:, None] / (r * act.gear_efficiency)
+    return tau_m / act.torque_constant_nm_per_a, dq
+
+
+def _ref_ddt(x, dt):
+    """Periodic time derivative along axis 0 over every harmonic (numpy's FFT); exact on a band-limited signal."""
+    n = x.shape[0]
+    c = np.fft.rfft(x, axis=0) * (2j * np.pi * np.arange(n // 2 + 1) / (n * dt))[:, None]
+    if n % 2 == 0:
+        c[-1] = 0.0
+    return np.fft.irfft(c, n, axis=0)
+
+
+def _ref_free_voltage(tr, act, alpha, inductance=0.0):
+    """Eq. 5 without friction, R_m i_m + L di_m/dt + k_t q̇_m, per sample and compliance [V]."""
+    i, dq = _ref_free_current(tr, act, alpha)
+    return act.resistance_ohm * i + inductance * _ref_ddt(i, tr.dt_s) + act.torque_constant_nm_per_a * dq
+
+
+def _ref_eq9(tr, act, alphas):
+    return np.array([ref_energy_convex(tr, act, float(a)) for a in np.atleast_1d(alphas)])
+
+
+def _ref_steady_c(i_rms, r0, th):
+    """Eq. 6 at rest, T_w = T_a + (R_wh + R_ha) i² R0 (1 + α_Cu (T_w − T_a)), solved for T_w [°C]; inf: runaway."""
+    g = i_rms**2 * r0 * (th.r_wh_k_per_w + th.r_ha_k_per_w)
+    den = 1.0 - th.copper_coefficient_per_k * g
+    return th.ambient_temperature_c + g / den if den > 0 else math.inf
+
+
+def _ref_rms_for(t_max, r0, th):
+    """The same closed form solved for the RMS current that gives T_w = t_max [A]."""
+    rise = t_max - th.ambient_temperature_c
+    return math.sqrt(rise / (r0 * (th.r_wh_k_per_w + th.r_ha_k_per_w) * (1.0 + th.copper_coefficient_per_k * rise)))
+
+
+def _ref_motor_thermal(m, ambient=25.0):
+    """Eq. 6's network from a motor record as documented: published capacitances, else C_w = τ_w/R_wh, C_h = τ_m/R_ha."""
+    import types
+
+    r_wh, r_ha = m.thermal_resistance_winding_housing_k_per_w, m.thermal_resistance_housing_ambient_k_per_w
+    c_w = m.thermal_capacitance_winding_j_per_k or m.thermal_time_constant_winding_s / r_wh
+    c_h = m.thermal_capacitance_housing_j_per_k or m.thermal_time_constant_motor_s / r_ha
+    return types.SimpleNamespace(r_wh_k_per_w=r_wh, r_ha_k_per_w=r_ha, c_wa_j_per_k=c_w, c_ha_j_per_k=c_h,
+                                 copper_coefficient_per_k=COPPER_ALPHA, ambient_temperature_c=ambient)
+
+
+def _ref_hour_c(m, r0, i_rms, duration_s, ambient):
+    """Winding temperature after duration_s at a constant current: eq. 6 by the matrix exponential [°C]."""
+    import types
+
+    th = _ref_motor_thermal(m, ambient)
+    return ambient + float(_ref_thermal(np.array([0.0, duration_s]), np.array([i_rms, i_rms]),
+                                        types.SimpleNamespace(resistance_ohm=r0), th)[-1, 0])
+
+
+def _ref_resistance(m):
+    """R_m of the model from the record: phase-to-phase and q-axis as published, per-phase doubled (documented)."""
+    return m.terminal_resistance_ohm * (2.0 if m.resistance_convention == "per_phase" else 1.0)
+
+
+def _ref_candidate(m, r, mu):
+    """The documented candidate: the motor record's k_t, R, rotor inertia, viscous friction, speed, torque, voltage."""
+    speed = m.max_speed_rad_per_s if m.max_speed_rad_per_s is not None else m.no_load_speed_rad_per_s
+    b_m = m.viscous_nm_s_per_rad if m.viscous_nm_s_per_rad is not None else \
+        m.torque_constant_nm_per_a * m.no_load_current_a / m.no_load_speed_rad_per_s  # Sec. II-A.1
+    return dict(torque_constant_nm_per_a=m.torque_constant_nm_per_a, resistance_ohm=_ref_resistance(m),
+                inertia_kg_m2=m.rotor_inertia_kg_m2, viscous_nm_s_per_rad=b_m,
+                coulomb_nm=mu, gear_ratio=r, max_velocity_rad_per_s=speed, continuous_torque_nm=m.continuous_torque_nm,
+                voltage_v=m.nominal_voltage_v)
+
+
+def _ref_limits(m, act):
+    """design_actuator's documented limits of one motor, as numbers (rated speed, nominal voltage, I_cont)."""
+    irms = m.continuous_current_a if m.continuous_current_a is not None else \
+        act.continuous_torque_nm / act.torque_constant_nm_per_a
+    lim = {"max_velocity_rad_per_s": act.max_velocity_rad_per_s, "max_voltage_v": act.voltage_v,
+           "max_rms_current_a": irms}
+    if m.peak_current_a is not None:
+        lim["max_current_a"] = m.peak_current_a
+    return lim
+
+
+#: catalogue motors with a thermal model and a viscous friction (so design_actuator's best rows are all finite)
+ACT_MOTORS = ("maxon_ec45flat_30w_36v", "maxon_ec90flat_260w_48v", "tmotor_u8_kv100_table_i")
+
+
+def _pareto_ref(energy, size):
+    """Non-dominated rows (lower energy and lower size are better), by pairwise comparison."""
+    e, s = np.asarray(energy, float), np.asarray(size, float)
+    return [not any((e[j] <= e[i] and s[j] <= s[i]) and (e[j] < e[i] or s[j] < s[i]) for j in range(len(e)))
+            for i in range(len(e))]
+
+
+def _check_selection(sel, tasks_, weights, names, ratios, mu, eta, limits=actsel.LIMITS):
+    """Every candidate of design_actuator against eq. 8 and its limits written out (reference) and a compliance grid
+    (brute_force, one task), against design_spring called per candidate (a second path), and the ranking, the
+    hour-long winding (matrix exponential of eq. 6) and the Pareto front recomputed from those."""
+    cat = motors.load_catalogue()
+    cand = sel.candidates
+    _assert(len(cand) == len(names) * len(ratios), f"{len(cand)} candidates for {len(names)} x {len(ratios)}")
+    periods = [len(t.time_s) * (t.time_s[1] - t.time_s[0]) for t in tasks_]  # one cycle each: n dt
+    wsum = float(sum(weights))
+    mine = {}
+    for _, row in cand.iterrows():
+        mo, r = cat[row["motor"]], float(row["gear_ratio"])
+        _assert(r in ratios, row)
+        act = motors.actuator_from_motor(mo, r, coulomb_friction_nm=mu, max_velocity_rad_per_s=(
+            None if mo.max_speed_rad_per_s is not None else "no_load")).with_gear_efficiency(eta)
+        lim = _ref_limits(mo, act)
+        lim = {k: v for k, v in lim.items() if {"max_velocity_rad_per_s": "velocity", "max_voltage_v": "voltage",
+                                                 "max_rms_current_a": "rms_current",
+                                                 "max_current_a": "current"}[k] in limits}
+        kw = {k: (True if k in ("max_velocity_rad_per_s", "max_voltage_v") else v) for k, v in lim.items()}
+        try:
+            d = design_spring(tasks_, act, weights=weights, model="true", **kw)  # the second path
+        except InfeasibleDesignError:
+            d = None
+        _assert(bool(row["feasible"]) == (d is not None), f"feasible {row['feasible']} but design_spring gives {d}")
+        if len(tasks_) == 1:
+            bf = brute_force(tasks_[0], act, lim, 0.6)
+            if bf is not None:
+                _assert(row["feasible"], f"{row['motor']} r={r}: the grid finds {bf} but the candidate is infeasible")
+        if not row["feasible"]:
+            continue
+        c = 1e-3 * float(row["compliance_mrad_per_nm"])
+        refs = [reference(t, act, np.array([c])) for t in tasks_]
+        for key, bound in lim.items():
+            k2 = "max_velocity_rad_per_s (peak)" if key == "max_velocity_rad_per_s" else key
+            worst = max(float(rf[k2][0]) for rf in refs)
+            _assert(worst <= bound * (1 + FEASIBILITY_RTOL) + 1e-12,
+                    f"{row['motor']} r={r}: {key} {worst!r} > {bound!r} (eq. 1/5/7)")
+        e = sum(w * float(rf["energy"][0]) for w, rf in zip(weights, refs)) / wsum  # per cycle, weighted mean
+        # tolerances: the same compliance through two sums of eq. 8 agrees to round-off (1e-9); two solves of the
+        # same problem (the second path) agree to the exact solver's tie level, far inside 1e-6
+        _assert(close(float(row["energy_j"]), e, 1e-9, 1e-12), f"energy_j {row['energy_j']!r} != eq. 8 {e!r}")
+        c2 = d.spring.compliance_rad_per_nm  # the second path's spring, its eq. 8 written out
+        e2 = sum(w * float(reference(t, act, np.array([c2]))["energy"][0]) for w, t in zip(weights, tasks_)) / wsum
+        _assert(close(float(row["energy_j"]), e2, 1e-6, 1e-12),
+                f"energy_j {row['energy_j']!r} != {e2!r}, design_spring's spring (c = {c2!r}) by eq. 8")
+        if len(tasks_) == 1 and bf is not None:
+            _assert(e <= bf[1] + 1e-9 * abs(bf[1]) + 1e-12, f"{row['motor']} r={r}: {e!r} worse than the grid {bf}")
+        share = [w * p for w, p in zip(weights, periods)]
+        rms = math.sqrt(sum(s * float(rf["max_rms_current_a"][0]) ** 2 for s, rf in zip(share, refs)) / sum(share))
+        _assert(close(float(row["rms_current_a"]), rms, 1e-9, 1e-12),
+                f"rms_current_a {row['rms_current_a']!r} != {rms!r}")
+        mine[(row["motor"], r)] = (e2, rms, act)
+    # the ranking from the second path's energies
+    best = sel.best.set_index("motor")
+    want_best = {}
+    for name in names:
+        per = {r: v for (n, r), v in mine.items() if n == name}
+        if per:
+            order = sorted(per, key=lambda r: per[r][0])
+            if len(order) > 1:  # a tie would leave either answer right; the inputs give none
+                assert per[order[1]][0] - per[order[0]][0] > 1e-6 * abs(per[order[0]][0]), per
+            want_best[name] = order[0]
+    _assert(sorted(best.index) == sorted(want_best), f"best motors {sorted(best.index)} != {sorted(want_best)}")
+    for name, r in want_best.items():
+        _assert(float(best.at[name, "gear_ratio"]) == r, f"{name}: best ratio {best.at[name, 'gear_ratio']} != {r}")
+        e, rms, act = mine[(name, r)]
+        hour = _ref_hour_c(cat[name], _ref_resistance(cat[name]), rms, 3600.0, 25.0)
+        _assert(close(float(best.at[name, "winding_1h_c"]), hour, 1e-9, 1e-9),
+                f"{name}: winding_1h_c {best.at[name, 'winding_1h_c']!r} != eq. 6 {hour!r}")
+    if want_best:
+        winner = min(want_best, key=lambda n: mine[(n, want_best[n])][0])
+        _assert(sel.winner == winner, f"winner {sel.winner} != {winner}")
+        ns = sorted(want_best)
+        front = _pareto_ref([mine[(n, want_best[n])][0] for n in ns], [cat[n].continuous_torque_nm for n in ns])
+        _assert([bool(best.at[n, "pareto"]) for n in ns] == front, f"pareto {list(best['pareto'])} != {front}")
+
+
+def test_actuator_table():
+    m = "actuator"
+    cat = motors.load_catalogue()
+    m30 = cat["maxon_ec45flat_30w_36v"]
+    # (a) malformed arguments of design_actuator, each refused with an error naming it
+    da = functools.partial(actsel.design_actuator, tasks=[SIN1], motors=[m30], gear_ratios=[50.0],
+                           coulomb_friction_nm=0.02, progress=False)
+    bad = [("tasks", None), ("tasks", []), ("tasks", "walk"), ("tasks", 3.0),
+           ("gear_ratios", "50"), ("gear_ratios", ["30", "60"]), ("gear_ratios", [True]), ("gear_ratios", True),
+           ("gear_ratios", None), ("gear_ratios", []), ("gear_ratios", [NAN]), ("gear_ratios", [30.0, INF]),
+           ("gear_ratios", [-5.0]), ("gear_ratios", [0.0]), ("gear_ratios", [[30.0, 60.0], [1.0]]),
+           ("gear_ratios", [[30.0, 60.0]]), ("gear_ratios", np.array([30 + 1j])), ("gear_ratios", np.zeros(0)),
+           ("ambient_temperature_c", NAN), ("ambient_temperature_c", INF), ("ambient_temperature_c", 1e6),
+           ("ambient_temperature_c", -300.0), ("ambient_temperature_c", "25"), ("ambient_temperature_c", None),
+           ("ambient_temperature_c", True), ("coulomb_friction_nm", -1.0), ("coulomb_friction_nm", NAN),
+           ("coulomb_friction_nm", "0.02"), ("coulomb_friction_nm", None), ("gear_efficiency", 0.0),
+           ("gear_efficiency", 1.5), ("gear_efficiency", NAN), ("gear_efficiency", "0.9"), ("gear_efficiency", True),
+           ("direction_dependent", "yes"), ("inductance", "yes"), ("segments", 0), ("segments", "2"),
+           ("segments", 2.5), ("segments", 2), ("limits", ["bogus"]), ("limits", "velocity"), ("limits", [3]),
+           ("size", "bogus"), ("size", "mass_kg"), ("model", "bogus"), ("model", None), ("motors", []),
+           ("motors", ["nope"]), ("motors", [3]), ("motors", "nope"), ("motors", {}), ("weights", [-1.0]),
+           ("weights", [NAN]), ("weights", ["1"]), ("weights", [1.0, 2.0]), ("max_elongation_rad", -1.0),
+           ("max_elongation_rad", NAN), ("max_elongation_rad", "0.1")]
+    for k, v in bad:
+        classify(m, f"design_actuator({k}={_bad_label(v)})", da, **{k: v}, names=("weight",) if k == "weights" else k,
+                 check=REFUSE)
+    # hour_winding_temperature_c: a bad argument is refused, never answered with a sentinel (inf or NaN)
+    act50 = actsel.candidate_actuator(m30, 50.0, coulomb_friction_nm=0.02)
+    hour = actsel.hour_winding_temperature_c
+    for k, vals in [("rms_current_a", [-1.0, NAN, INF, -INF, "1", None, True, [1.0]]),
+                    ("duration_s", [0.0, -5.0, NAN, INF, "10", None, True]),
+                    ("ambient_temperature_c", [NAN, -300.0, -273.15, INF, 1e6, "25", None, True])]:
+        for v in vals:
+            kw = {"rms_current_a": 0.5, k: v}
+            classify(m, f"hour_winding_temperature_c({k}={_bad_label(v)})", hour, m30, act50, **kw, names=k,
+                     check=REFUSE)
+    for args, nm in [((None, act50, 0.5), "m must"), (("maxon_ec45flat_30w_36v", act50, 0.5), "m must"),
+                     ((m30, None, 0.5), "act must"), ((m30, "table_i", 0.5), "act must"),
+                     ((m30, act50.to_dict(), 0.5), "act must")]:
+        classify(m, f"hour_winding_temperature_c{tuple(_bad_label(a)[:20] for a in args)}", hour, *args, names=nm,
+                 check=REFUSE)
+    # candidate_actuator
+    for k, v in [("gear_ratio", NAN), ("gear_ratio", -1.0), ("gear_ratio", 0.0), ("gear_ratio", "50"),
+                 ("gear_ratio", True), ("gear_ratio", None), ("gear_ratio", [50.0]), ("coulomb_friction_nm", -1.0),
+                 ("coulomb_friction_nm", NAN), ("coulomb_friction_nm", "0.1"), ("coulomb_friction_nm", None),
+                 ("gear_efficiency", 0.0), ("gear_efficiency", 1.2), ("gear_efficiency", NAN),
+                 ("gear_efficiency", "0.9"), ("gear_efficiency", True), ("gear_efficiency", None),
+                 ("direction_dependent", "yes"), ("direction_dependent", None),
+                 ("transmission_inertia_kg_m2", -1.0), ("transmission_inertia_kg_m2", NAN)]:
+        kw = {"gear_ratio": 50.0, "coulomb_friction_nm": 0.02, k: v}
+        classify(m, f"candidate_actuator({k}={_bad_label(v)})", actsel.candidate_actuator, m30, **kw, names=k,
+                 check=REFUSE)
+    # mix_rms_current_a
+    tk = [design.Task(SIN1)]
+    classify(m, "mix_rms_current_a(act=None)", actsel.mix_rms_current_a, tk, None, 0.008, names="act", check=REFUSE)
+    for s in [NAN, -0.01, INF, "0.01", None]:
+        classify(m, f"mix_rms_current_a(spring={_bad_label(s)})", actsel.mix_rms_current_a, tk, ACT, s,
+                 names=("spring", "compliance"), check=REFUSE)
+
+    # (b) valid inputs against answers computed here
+    # candidate_actuator: the record's values as documented, the efficiency as with_gear_efficiency documents it
+    for name in ACT_MOTORS:
+        mo = cat[name]
+        for r, eta, dd, j_t in [(30.0, 1.0, False, 0.0), (80.0, 0.85, False, 2e-6), (50.0, 0.7, True, 0.0)]:
+            want = _ref_candidate(mo, r, 0.03)
+            want["inertia_kg_m2"] += j_t
+
+            def chk(a, want=want, eta=eta, dd=dd):
+                for f, v in want.items():
+                    _assert(close(getattr(a, f), v, 1e-12, 0.0), f"{f}: {getattr(a, f)!r} != record {v!r}")
+                eff = (1 / (0.5 * (eta + 1 / eta)), 0.5 * (1 / eta - eta)) if dd else (eta, 0.0)
+                _assert(close(a.gear_efficiency, eff[0], 1e-12) and close(a.gear_load_coulomb_fraction, eff[1], 1e-12,
+                                                                          1e-15), a)
+
+            classify(m, f"candidate_actuator({name}, r={r}, eta={eta}, dd={dd}, J_t={j_t})", actsel.candidate_actuator,
+                     mo, r, coulomb_friction_nm=0.03, gear_efficiency=eta, direction_dependent=dd,
+                     transmission_inertia_kg_m2=j_t, valid=True, check=chk)
+    # mix_rms_current_a: eq. 1 with friction per sample (reference), each task by weight x period
+    tr1, tr2 = _elastic_traj(1, scale=0.1), _elastic_traj(2, n=300, period=2.0, scale=0.1)
+    a1 = ACT.replace(coulomb_nm=0.05).with_gear_efficiency(0.8)
+    a2 = ACT.replace(gear_ratio=30.0)
+    for w1, w2, own in [(1.0, 1.0, False), (0.7, 0.3, False), (1.0, 0.0, False), (0.2, 0.8, True)]:
+        for c in (0.0, 0.004, 0.011):
+            acts = (a1, a2 if own else a1)
+            ms = [float(reference(t, a, np.array([c]))["max_rms_current_a"][0]) ** 2 for t, a in zip((tr1, tr2), acts)]
+            want = math.sqrt((w1 * 1.0 * ms[0] + w2 * 2.0 * ms[1]) / (w1 * 1.0 + w2 * 2.0))
+            tks = [design.Task(tr1, weight=w1), design.Task(tr2, weight=w2, actuator=a2 if own else None)]
+            classify(m, f"mix_rms_current_a(w=({w1}, {w2}), own actuator={own}, c={c})", actsel.mix_rms_current_a,
+                     tks, a1, c, valid=True,
+                     check=lambda x, want=want: _assert(close(x, want, 1e-9, 1e-12), f"{x!r} != {want!r}"))
+    # hour_winding_temperature_c: eq. 6 by the matrix exponential, its steady closed form, and the two sentinels
+    for name in ACT_MOTORS:
+        mo = cat[name]
+        a = actsel.candidate_actuator(mo, 50.0, coulomb_friction_nm=0.02)
+        r0, th = _ref_resistance(mo), _ref_motor_thermal(mo)
+        i_run = 1.0 / math.sqrt(COPPER_ALPHA * r0 * (th.r_wh_k_per_w + th.r_ha_k_per_w))  # denominator of eq. 6 = 0
+        for frac, dur, amb in [(0.0, 3600.0, 25.0), (0.3, 3600.0, 25.0), (0.6, 600.0, 40.0), (0.6, 3600.0, -20.0),
+                               (0.8, 60.0, 25.0)]:
+            # the package's eq. 6 is exact at its samples (documented), the reference by expm: round-off apart
+            want = _ref_hour_c(mo, r0, frac * i_run, dur, amb)
+            classify(m, f"hour_winding_temperature_c({name}, {frac} I_runaway, {dur} s, {amb} °C)", hour, mo, a,
+                     frac * i_run, duration_s=dur, ambient_temperature_c=amb, valid=True,
+                     check=lambda x, want=want: _assert(close(x, want, 1e-9, 1e-9), f"{x!r} != eq. 6 {want!r}"))
+        for frac in (0.3, 0.6):
+            want = _ref_steady_c(frac * i_run, r0, _ref_motor_thermal(mo, 25.0))
+            classify(m, f"hour_winding_temperature_c({name}, {frac} I_runaway, 1e7 s) = steady", hour, mo, a,
+                     frac * i_run, duration_s=1e7, valid=True,
+                     check=lambda x, want=want: _assert(close(x, want, 1e-9, 1e-9), f"{x!r} != closed form {want!r}"))
+        above = _ref_hour_c(mo, r0, 1.5 * i_run, 3600.0, 25.0)
+        assert above > thermal.MODEL_CEILING_C  # the hour above runaway leaves the model: its "runaway" is right
+        classify(m, f"hour_winding_temperature_c({name}, 1.5 I_runaway) = inf (runaway)", hour, mo, a, 1.5 * i_run,
+                 valid=True, raw=True, check=lambda x: _assert(x == math.inf, x))
+    no_th = cat["maxon_ec45flat_50w_36v"]
+    assert no_th.thermal_resistance_housing_ambient_k_per_w is None or no_th.thermal_time_constant_motor_s is None \
+        or no_th.thermal_resistance_winding_housing_k_per_w is None or no_th.thermal_time_constant_winding_s is None
+    classify(m, "hour_winding_temperature_c(no thermal data) = NaN", hour, no_th,
+             actsel.candidate_actuator(no_th, 50.0, coulomb_friction_nm=0.02), 0.5, valid=True, raw=True,
+             check=lambda x: _assert(math.isnan(x), x))
+    # design_actuator: every candidate, the ranking, the hour-long winding and the front recomputed
+    tr = _elastic_traj(3, scale=0.1)
+    ratios = [10.0, 20.0, 40.0, 80.0]
+    for lim in (actsel.LIMITS, ("velocity", "rms_current")):
+        classify(m, f"design_actuator(1 task, 3 motors x {ratios}, limits={lim})", actsel.design_actuator, [tr],
+                 list(ACT_MOTORS), ratios, coulomb_friction_nm=0.02, gear_efficiency=0.85, limits=lim, progress=False,
+                 valid=True, raw=True, check=lambda s, lim=lim: _check_selection(s, [tr], [1.0], ACT_MOTORS, ratios,
+                                                                                 0.02, 0.85, lim))
+    tb = _elastic_traj(5, n=300, period=2.0, scale=0.1)
+    # two activities of different periods (1 s, 2 s): energies the weighted mean per cycle, the RMS current by time
+    classify(m, "design_actuator(2 tasks, weights 0.75/0.25, 3 motors)", actsel.design_actuator, [tr, tb],
+             list(ACT_MOTORS), [20.0, 40.0, 80.0], weights=[0.75, 0.25], coulomb_friction_nm=0.02, progress=False,
+             valid=True, raw=True,
+             check=lambda s: _check_selection(s, [tr, tb], [0.75, 0.25], ACT_MOTORS, [20.0, 40.0, 80.0], 0.02, 1.0))
+
+
+def test_drive_limits_table():
+    m = "drive limits"
+    ds, cv = design_spring, constraint_values
+    # (a) malformed limits: refused whether or not the limit they modify is set, by design_spring and constraint_values
+    for k, vals in [("max_current_a", [NAN, -1.0, 0.0, INF, -INF, "5", True, [1.0], 1 + 1j, np.array([1.0, 2.0])]),
+                    ("max_rms_current_a", [NAN, -1.0, 0.0, INF, "5", "True", [1.0], np.array([1.0, 2.0]), 1 + 1j]),
+                    ("winding_inductance_h", [NAN, -1.0, INF, "1e-3", True, [1e-3], 1 + 1j])]:
+        for v in vals:
+            for extra in ({}, {"max_voltage_v": True}) if k == "winding_inductance_h" else ({},):
+                lab = f"{k}={_bad_label(v)}" + (", max_voltage_v=True" if extra else "")
+                classify(m, f"design_spring(sin2, {lab})", ds, SIN2, ACT, **{k: v}, **extra, names=k, check=REFUSE)
+                classify(m, f"constraint_values(0.008, sin2, {lab})", cv, 0.008, SIN2, ACT, **{k: v}, **extra,
+                         names=k, check=REFUSE)
+    for v in [NAN, INF, -INF, "100", True, [100.0], 20.0, 25.0, -300.0]:  # not a number, or not above ambient
+        for fn, args in [(ds, (SIN2, ACT)), (cv, (0.008, SIN2, ACT))]:
+            classify(m, f"{fn.__name__}(max_winding_temperature_c={_bad_label(v)}, thermal=table_i)", fn, *args,
+                     max_winding_temperature_c=v, thermal=THERM, names="max_winding_temperature_c", check=REFUSE)
+    for th in ["table_i", 3, THERM.to_dict(), ACT]:
+        classify(m, f"design_spring(thermal={_bad_label(th)})", ds, SIN2, ACT, thermal=th, names="thermal",
+                 check=REFUSE)
+        classify(m, f"design_spring(max_winding_temperature_c=100, thermal={_bad_label(th)})", ds, SIN2, ACT,
+                 max_winding_temperature_c=100.0, thermal=th, names="thermal", check=REFUSE)
+    classify(m, "design_spring(max_winding_temperature_c=100) without thermal", ds, SIN2, ACT,
+             max_winding_temperature_c=100.0, names="thermal", check=REFUSE)
+    for k, v in [("max_rms_current_a", NAN), ("max_current_a", -1.0), ("winding_inductance_h", "1e-3"),
+                 ("max_winding_temperature_c", 20.0)]:
+        kw = {k: v, **({"thermal": THERM} if k == "max_winding_temperature_c" else {})}
+        classify(m, f"design_spring(sin2, model='true', {k}={v!r})", ds, SIN2, ACT, model="true", **kw, names=k,
+                 check=REFUSE)
+    wtl = drive_limits.winding_temperature_limit
+    for args, nm in [((NAN, ACT, THERM), "temperature_c"), (("100", ACT, THERM), "temperature_c"),
+                     ((True, ACT, THERM), "temperature_c"), ((20.0, ACT, THERM), "temperature_c"),
+                     ((100.0, ACT, None), "thermal"), ((100.0, ACT, "table_i"), "thermal")]:
+        classify(m, f"winding_temperature_limit{tuple(_bad_label(a)[:20] for a in args)}", wtl, *args, names=nm,
+                 check=REFUSE)
+    x8 = np.sin(2 * np.pi * np.arange(8) / 8)
+    for args, nm in [((x8, NAN), "dt_s"), ((x8, -0.1), "dt_s"), ((x8, 0.0), "dt_s"), ((x8, "0.1"), "dt_s"),
+                     (([], 0.1), "x"), (([1.0, NAN, 2.0], 0.1), "x"), (([1.0, INF, 2.0], 0.1), "x"),
+                     ((x8, 0.1, -1), "max_harmonic"), ((x8, 0.1, 2.5), "max_harmonic")]:
+        classify(m, f"spectral_derivative({_bad_label(args[0])}, {args[1:]!r})", drive_limits.spectral_derivative,
+                 *args, names=nm, check=REFUSE)
+
+    # (b) valid limits against eq. 1/5/6/9 written out and a compliance grid
+    tr, act = _elastic_traj(7, scale=0.3), ACT
+    grid = np.linspace(0.0, 0.1, 8001)
+    e9 = _ref_eq9(tr, act, grid)
+    j_free = int(np.argmin(e9))
+    assert 0 < j_free < grid.size - 1, j_free  # the unconstrained optimum inside the grid
+    cur = _ref_free_current(tr, act, grid)[0]
+    rms_g, pk_g = np.sqrt(np.mean(cur**2, axis=0)), np.max(np.abs(cur), axis=0)
+    r0 = act.resistance_ohm
+    temp_g = np.array([_ref_steady_c(i, r0, THERM) for i in rms_g])
+    i_free = cur[:, j_free]
+    di_free = _ref_ddt(i_free[:, None], tr.dt_s)[:, 0]
+    v_plain_free = float(np.max(np.abs(_ref_free_voltage(tr, act, grid[j_free]))))
+    ind = 0.4 * v_plain_free / float(np.max(np.abs(di_free)))  # L di/dt of 40 % of the voltage's peak
+    v_ind_g = np.max(np.abs(_ref_free_voltage(tr, act, grid, ind)), axis=0)
+    v_plain_g = np.max(np.abs(_ref_free_voltage(tr, act, grid)), axis=0)
+    b_rms = 0.5 * (rms_g.min() + rms_g[j_free])
+    b_pk = 0.5 * (pk_g.min() + pk_g[j_free])
+    t_max = _ref_steady_c(b_rms, r0, THERM)
+    v_max = 0.95 * v_ind_g[j_free]
+
+    def rms_of(c):
+        return float(np.sqrt(np.mean(_ref_free_current(tr, act, c)[0] ** 2)))
+
+    cases = [
+        ("max_rms_current_a (binding)", dict(max_rms_current_a=b_rms), rms_g <= b_rms, rms_of, b_rms, True),
+        ("max_rms_current_a=True (tau_cont/k_t)", dict(max_rms_current_a=True),
+         rms_g <= act.continuous_torque_nm / act.torque_constant_nm_per_a, rms_of,
+         act.continuous_torque_nm / act.torque_constant_nm_per_a, False),
+        ("max_current_a (binding)", dict(max_current_a=b_pk), pk_g <= b_pk,
+         lambda c: float(np.max(np.abs(_ref_free_current(tr, act, c)[0]))), b_pk, True),
+        ("max_winding_temperature_c (binding)", dict(max_winding_temperature_c=t_max, thermal=THERM),
+         temp_g <= t_max, lambda c: _ref_steady_c(rms_of(c), r0, THERM), t_max, True),
+        ("max_voltage_v with winding_inductance_h (binding)", dict(max_voltage_v=v_max, winding_inductance_h=ind),
+         v_ind_g <= v_max, lambda c: float(np.max(np.abs(_ref_free_voltage(tr, act, c, ind)))), v_max, True),
+        ("max_voltage_v with winding_inductance_h=0", dict(max_voltage_v=v_max, winding_inductance_h=0.0),
+         v_plain_g <= v_max, lambda c: float(np.max(np.abs(_ref_free_voltage(tr, act, c)))), v_max, False),
+    ]
+    # the inductance changes which springs are allowed (else the inductive case would test the plain bound)
+    assert np.sum((v_ind_g <= v_max) != (v_plain_g <= v_max)) > 0.01 * grid.size
+    for label, kw, ok, value_of, bound, binds in cases:
+        assert ok.any() and (ok[j_free] != binds), label  # feasible; a binding limit refuses the free optimum
+        e_best = float(e9[ok].min())
+
+        def chk(d, label=label, value_of=value_of, bound=bound, binds=binds, e_best=e_best):
+            c = d.spring.compliance_rad_per_nm
+            v = value_of(c)
+            _assert(v <= bound * (1 + FEASIBILITY_RTOL) + 1e-12, f"{label}: {v!r} > bound {bound!r} (eq. 1/5/6)")
+            e = float(_ref_eq9(tr, act, c)[0])
+            _assert(close(d.energy_convex_j, e, 1e-9, 1e-12), f"energy_convex_j {d.energy_convex_j!r} != eq. 9 {e!r}")
+            _assert(e <= e_best + 1e-9 * abs(e_best) + 1e-12, f"{label}: eq. 9 {e!r} above the grid's {e_best!r}")
+            if binds:
+                _assert(close(v, bound, 1e-6), f"{label}: {v!r} does not reach the bound {bound!r}")
+
+        classify(m, f"design_spring(elastic, {label})", ds, tr, act, **kw, valid=True, check=chk)
+    # the constraint table reports the temperature of eq. 6 at the RMS current, and the voltage with L di/dt
+    for c in (0.0, 0.004, 0.012):
+        want = {"max_current_a": (float(np.max(np.abs(_ref_free_current(tr, act, c)[0]))), 1.0),
+                "max_rms_current_a": (rms_of(c), 1.0),
+                "max_winding_temperature_c": (_ref_steady_c(rms_of(c), r0, THERM), 100.0),
+                "max_voltage_v (with L di/dt)": (float(np.max(np.abs(_ref_free_voltage(tr, act, c, ind)))), 10.0)}
+
+        def chk_cv(res, want=want):
+            _assert(set(res) == set(want), f"keys {sorted(res)}")
+            for k, (v, b) in want.items():
+                _assert(close(res[k][0], v, 1e-9, 1e-12) and res[k][1] == b and res[k][2] == (v <= b),
+                        f"{k}: {res[k]!r} != ({v!r}, {b!r})")
+
+        classify(m, f"constraint_values({c}, every drive limit)", cv, c, tr, act, max_current_a=1.0,
+                 max_rms_current_a=1.0, max_winding_temperature_c=100.0, thermal=THERM, max_voltage_v=10.0,
+                 winding_inductance_h=ind, valid=True, check=chk_cv)
+    # below the least RMS current any compliance reaches (the quadratic's minimum over c >= 0): named infeasible
+    i0 = _ref_free_current(tr, act, 0.0)[0][:, 0]
+    i1 = _ref_free_current(tr, act, 1.0)[0][:, 0] - i0  # i_m is affine in the compliance
+    c_min = max(0.0, -float(np.mean(i0 * i1)) / float(np.mean(i1 * i1)))
+    rms_min = float(np.sqrt(np.mean((i0 + c_min * i1) ** 2)))
+    assert rms_min <= rms_g.min() * (1 + 1e-12)
+    classify(m, "design_spring(max_rms_current_a below its minimum)", ds, tr, act, max_rms_current_a=0.9 * rms_min,
+             names="max_rms_current_a", check=REFUSE)
+    classify(m, "design_spring(max_winding_temperature_c below the coolest spring's)", ds, tr, act,
+             max_winding_temperature_c=_ref_steady_c(0.9 * rms_min, r0, THERM), thermal=THERM,
+             names="max_winding_temperature_c", check=REFUSE)
+    # the true model: the same limits with Coulomb friction kept, against brute_force (eq. 1/8 written out, a grid)
+    act_t = ACT.replace(coulomb_nm=0.1)
+    ref_g = reference(tr, act_t, grid)
+    j_t = int(np.argmin(ref_g["energy"]))
+    assert 0 < j_t < grid.size - 1
+    bt_rms = 0.5 * (float(ref_g["max_rms_current_a"].min()) + float(ref_g["max_rms_current_a"][j_t]))
+    bt_pk = 0.5 * (float(ref_g["max_current_a"].min()) + float(ref_g["max_current_a"][j_t]))
+    tt_max = _ref_steady_c(bt_rms, act_t.resistance_ohm, THERM)
+    for label, kw, lim in [("max_rms_current_a", dict(max_rms_current_a=bt_rms), {"max_rms_current_a": bt_rms}),
+                           ("max_current_a", dict(max_current_a=bt_pk), {"max_current_a": bt_pk}),
+                           # T_w rises with the RMS current (closed form): T_w <= T_max iff i_rms <= its inverse
+                           ("max_winding_temperature_c", dict(max_winding_temperature_c=tt_max, thermal=THERM),
+                            {"max_rms_current_a": _ref_rms_for(tt_max, act_t.resistance_ohm, THERM)})]:
+        bf = brute_force(tr, act_t, lim, 0.1)
+        assert bf is not None
+        key, bound = next(iter(lim.items()))
+        assert ref_g[key][j_t] > bound  # the limit binds
+
+        def chk_t(d, key=key, bound=bound, bf=bf, label=label):
+            c = d.spring.compliance_rad_per_nm
+            ref = reference(tr, act_t, np.array([c]))
+            _assert(float(ref[key][0]) <= bound * (1 + FEASIBILITY_RTOL) + 1e-12,
+                    f"{label}: {key} {float(ref[key][0])!r} > {bound!r} with friction kept")
+            e = float(ref["energy"][0])
+            _assert(close(d.energy_exact_j, e, 1e-9, 1e-12), f"energy_exact_j {d.energy_exact_j!r} != eq. 8 {e!r}")
+            _assert(e <= bf[1] + 1e-9 * abs(bf[1]) + 1e-12, f"{label}: eq. 8 {e!r} above the grid's {bf!r}")
+
+        classify(m, f"design_spring(elastic, model='true', {label} binding)", ds, tr, act_t, model="true", **kw,
+                 valid=True, check=chk_t)
+    # winding_temperature_limit: the closed form solved for the current, and the temperature back
+    for t in (30.0, 100.0, 155.0, 600.0):
+        want = _ref_rms_for(t, ACT.resistance_ohm, THERM)
+        classify(m, f"winding_temperature_limit({t})", wtl, t, ACT, THERM, valid=True,
+                 check=lambda lim, want=want, t=t: _assert(close(lim.bound, want, 1e-12) and lim.reported_bound == t,
+                                                           (lim.bound, want)))
+    lim100 = wtl(100.0, ACT, THERM)
+    i_run = 1.0 / math.sqrt(THERM.copper_coefficient_per_k * ACT.resistance_ohm * (THERM.r_wh_k_per_w
+                                                                                    + THERM.r_ha_k_per_w))
+    for i in (0.0, 1.0, 5.0, 0.5 * i_run, 1.2 * i_run):
+        want = _ref_steady_c(i, ACT.resistance_ohm, THERM)
+        assert want == math.inf or want < 900.0  # below the model's ceiling, or runaway
+        classify(m, f"WindingTemperatureLimit.temperature({i:.4g} A)", lim100.temperature, i, valid=True, raw=True,
+                 check=lambda x, want=want: _assert(x == want == math.inf or close(x, want, 1e-12), (x, want)))
+    # the spectral derivative on band-limited signals, and the bandwidth of a 3-harmonic load
+    n = 64
+    tt = np.arange(n) / n
+    x = np.sin(2 * np.pi * tt) + 0.5 * np.cos(2 * np.pi * 3 * tt) + 0.2 * np.sin(2 * np.pi * 5 * tt)
+    dx_all = 2 * np.pi * (np.cos(2 * np.pi * tt) - 1.5 * np.sin(2 * np.pi * 3 * tt) + np.cos(2 * np.pi * 5 * tt))
+    dx_3 = 2 * np.pi * (np.cos(2 * np.pi * tt) - 1.5 * np.sin(2 * np.pi * 3 * tt))
+    for args, want in [((x, 1 / n), dx_all), ((x, 1 / n, 3), dx_3), ((x, 1 / n, 0), np.zeros(n)),
+                       ((np.stack([x, 2 * x], axis=1), 1 / n), np.stack([dx_all, 2 * dx_all], axis=1))]:
+        classify(m, f"spectral_derivative(harmonics 1, 3, 5, {args[1:]!r}, shape {np.shape(args[0])})",
+                 drive_limits.spectral_derivative, *args, valid=True,
+                 check=lambda d, want=want: np.testing.assert_allclose(d, want, rtol=0, atol=1e-9))
+    for t_, want in [(tr, 3), (SIN2, 1)]:
+        classify(m, f"bandwidth_harmonic({t_.label})", drive_limits.bandwidth_harmonic, t_, valid=True,
+                 check=lambda k, want=want: _assert(k == want, k))
+
+
 # ----------------------------------------------------------------------------------------------- summary
 @pytest.fixture(scope="module", autouse=True)
 def _no_side_effects():
