@@ -210,7 +210,6 @@ def _one(m: Motor, r: float, tasks, base: dict, limits, inductance, extra, segme
     act = candidate_actuator(m, r, **base)
     kw, applied = _limits_for(m, act, limits, inductance, extra)
     row = {"motor": m.name, "gear_ratio": float(r), "limits": ", ".join(applied), "model": model}
-    wsum = sum(t.weight for t in tasks)
     none = dict(feasible=False, feasible_stand_in=False, compliance_mrad_per_nm=np.nan, energy_j=np.nan,
                 energy_convex_j=np.nan, energy_exact_j=np.nan, energy_no_regen_j=np.nan, rms_current_a=np.nan,
                 peak_velocity_rad_per_s=np.nan, method="", _design=None)
@@ -230,9 +229,10 @@ def _one(m: Motor, r: float, tasks, base: dict, limits, inductance, extra, segme
                binding="breaks with friction kept: " + ", ".join(broken) if broken
                else ", ".join(d.active_constraints) or "none",
                compliance_mrad_per_nm=1e3 * comp,
-               energy_j=(d.energy_exact_j if model == "true" else d.energy_convex_j) / wsum,
-               energy_convex_j=d.energy_convex_j / wsum,
-               energy_exact_j=d.energy_exact_j / wsum, energy_no_regen_j=d.energy_no_regen_j / wsum,
+               # design_spring's energies are already the weighted mean per cycle (it normalises the weights)
+               energy_j=d.energy_exact_j if model == "true" else d.energy_convex_j,
+               energy_convex_j=d.energy_convex_j, energy_exact_j=d.energy_exact_j,
+               energy_no_regen_j=d.energy_no_regen_j,
                rms_current_a=mix_rms_current_a(tasks, act, d.spring),
                peak_velocity_rad_per_s=d.peak_velocity_rad_per_s, method=d.method, _design=d)
     return row

@@ -269,7 +269,7 @@ def _brute_force(tasks, weights, motors, ratios, eta=1.0, model="convex"):
                 continue
             if not d.feasible_with_friction:
                 continue
-            e = (d.energy_exact_j if model == "true" else d.energy_convex_j) / sum(weights)
+            e = d.energy_exact_j if model == "true" else d.energy_convex_j  # design_spring's weighted mean
             if name not in best or e < best[name][1]:
                 best[name] = (r, e)
     return best
@@ -287,6 +287,23 @@ def test_co_selection_on_the_true_model_matches_brute_force():
         assert row["energy_j"] == row["energy_exact_j"] == pytest.approx(ref[row["motor"]][1], rel=1e-12)
     assert (sel.candidates["feasible"] == sel.candidates["feasible_stand_in"]).all()  # the true model's own limits
     assert sel.winner == sel.best.sort_values("energy_exact_j").iloc[0]["motor"]
+
+
+def test_co_selection_energies_are_the_weighted_mean_whatever_the_weights_sum_to():
+    """Weights [2, 1]: energy_exact_j is (2 E_walk + E_stairs) / 3 by eq. 8 per task (it was divided by 3 once more)."""
+    sel = design_actuator([WALK, STAIRS], MOTORS[:1], RATIOS, weights=[2.0, 1.0], coulomb_friction_nm=0.036,
+                          progress=False)
+    ok = sel.candidates[sel.candidates["feasible"]]
+    assert len(ok) >= 3, "the case must have designs to compare"
+    motor = sel_mod._motors(MOTORS[:1])[0]
+    for _, row in ok.iterrows():
+        act = sel_mod.candidate_actuator(motor, row["gear_ratio"], coulomb_friction_nm=0.036)
+        alpha = row["compliance_mrad_per_nm"] / 1e3
+        mean = (2 * energy_exact(WALK, act, alpha) + energy_exact(STAIRS, act, alpha)) / 3
+        assert row["energy_exact_j"] == pytest.approx(mean, rel=1e-9)
+    same = design_actuator([WALK, STAIRS], MOTORS[:1], RATIOS, weights=[2 / 3, 1 / 3], coulomb_friction_nm=0.036,
+                           progress=False).candidates
+    assert np.allclose(sel.candidates["energy_j"], same["energy_j"], rtol=1e-9, equal_nan=True)
 
 
 def test_co_selection_stand_in_never_calls_a_design_feasible_that_breaks_with_friction():
