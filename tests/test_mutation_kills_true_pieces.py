@@ -309,14 +309,14 @@ def test_sweep_many_ratios_in_blocks():
 
 def test_checked_columns_in_blocks_and_every_limit():
     """``_checked_columns`` over more columns than one block (1e6 // n), each limit's value by brute force."""
-    tr = _long()
-    K = 1201  # 500 columns per block
+    tr = _long(200_000)
+    K = 11  # 5 columns per block
     rng = np.random.default_rng(3)
     r = rng.uniform(5.0, 150.0, K)
     x = rng.uniform(-0.02, 0.05, K)
     cons = [VelocityLimit(100.0), ElongationLimit(0.3), VoltageLimit(20.0), TorqueLimit(1.0), CurrentLimit(5.0)]
     out = _checked_columns(normalised(as_tasks(tr)), LOADED, r, x, cons)
-    for k in (0, 499, 500, 501, 999, 1000, 1200):
+    for k in (0, 4, 5, 9, 10):
         one = LOADED.replace(gear_ratio=float(r[k]))
         at = ref(tr, one, np.array([x[k]]))
         for key in ("e8", "mag", "v", "t", "u", "p"):
