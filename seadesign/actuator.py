@@ -48,7 +48,7 @@ from .design import FEASIBILITY_RTOL, InfeasibleDesignError, SolverError, design
 from .selection import _tasks
 from .thermal import ABSOLUTE_ZERO_C, MODEL_CEILING_C
 from .model import motor_current_a
-from .motors import Motor, actuator_from_motor, load_catalogue, thermal_from_motor
+from .motors import Motor, MissingMotorDataError, actuator_from_motor, load_catalogue, thermal_from_motor
 from .parameters import ActuatorParams
 from .selection import pareto_mask  # re-exported: the one implementation (validated, O(n log n))
 
@@ -64,6 +64,9 @@ SIZE_MEASURES = {
     "rotor_inertia_kg_m2": "rotor inertia [kg·m²] (published)",
     "mass_kg": "motor mass [kg]",
 }
+#: The transmission keywords of ``seadesign.motors.actuator_from_motor`` (what ``transmission=`` may hold).
+_TRANSMISSION_KEYS = frozenset({"transmission_inertia_kg_m2", "transmission_viscous_nm_s_per_rad",
+                                "max_velocity_rad_per_s", "voltage_v"})
 #: Candidates above which the sweep runs in parallel (joblib) when ``n_jobs`` allows.
 PARALLEL_THRESHOLD = 4000
 
@@ -93,6 +96,12 @@ def candidate_actuator(m: Motor, gear_ratio: float, *, coulomb_friction_nm: floa
     A motor whose maximum speed is not published gets its published no-load speed at nominal
     voltage as the velocity limit (the speed it cannot exceed at that voltage).
     """
+    if not isinstance(m, Motor):
+        raise TypeError(f"m must be a catalogue Motor (seadesign.motors.load_catalogue), got {type(m).__name__}")
+    unknown = sorted(set(transmission) - _TRANSMISSION_KEYS)
+    if unknown:
+        raise TypeError(f"transmission: unknown keyword(s) {unknown}; those of actuator_from_motor are "
+                        f"{sorted(_TRANSMISSION_KEYS)}")
     if m.max_speed_rad_per_s is None and "max_velocity_rad_per_s" not in transmission:
         transmission = {**transmission, "max_velocity_rad_per_s": "no_load"}  # the published speed it reaches
     eta = as_positive("gear_efficiency", gear_efficiency)  # named as the caller knows it, not as "efficiency"
@@ -134,13 +143,18 @@ def mix_rms_current_a(tasks, act, spring) -> float:
 
     Parameters
     ----------
-    tasks : list of Task
-        The activities with their weights (shares of cycles).
+    tasks : LoadTrajectory, Task or sequence of them
+        The activities with their weights (shares of cycles; a trajectory counts once).
     act : ActuatorParams
         The actuator of tasks that carry none.
     spring : LinearSpring, PiecewiseLinearSpring or float
         The series spring (a number is a linear compliance [rad/(N·m)]).
     """
+    from .design.problem import as_tasks
+
+    tasks = as_tasks(tasks, name="tasks")  # refuses None, an empty list, a list holding anything else
+    if not isinstance(act, ActuatorParams):
+        raise TypeError(f"act must be ActuatorParams, got {type(act).__name__}")
     num = den = 0.0
     for t in tasks:
         i = motor_current_a(t.trajectory, t.actuator or act, spring, friction=True)
@@ -207,12 +221,16 @@ def hour_winding_temperature_c(m: Motor, act: ActuatorParams, rms_current_a: flo
 
 
 def _one(m: Motor, r: float, tasks, base: dict, limits, inductance, extra, segments, model, design_kw) -> dict:
-    act = candidate_actuator(m, r, **base)
-    kw, applied = _limits_for(m, act, limits, inductance, extra)
-    row = {"motor": m.name, "gear_ratio": float(r), "limits": ", ".join(applied), "model": model}
     none = dict(feasible=False, feasible_stand_in=False, compliance_mrad_per_nm=np.nan, energy_j=np.nan,
                 energy_convex_j=np.nan, energy_exact_j=np.nan, energy_no_regen_j=np.nan, rms_current_a=np.nan,
-                peak_velocity_rad_per_s=np.nan, method="", _design=None)
+                peak_velocity_rad_per_s=np.nan, method="", status="", _design=None)
+    try:
+        act = candidate_actuator(m, r, **base)
+    except MissingMotorDataError as exc:  # the record cannot be modelled: a row that says why, not a crash
+        return {"motor": m.name, "gear_ratio": float(r), "limits": "", "model": model,
+                "binding": f"not modelled: {exc}", **none}
+    kw, applied = _limits_for(m, act, limits, inductance, extra)
+    row = {"motor": m.name, "gear_ratio": float(r), "limits": ", ".join(applied), "model": model}
     try:
         d = design_spring(tasks, act, segments=segments, model=model, **kw, **design_kw)
     except InfeasibleDesignError as exc:
@@ -234,7 +252,7 @@ def _one(m: Motor, r: float, tasks, base: dict, limits, inductance, extra, segme
                energy_convex_j=d.energy_convex_j, energy_exact_j=d.energy_exact_j,
                energy_no_regen_j=d.energy_no_regen_j,
                rms_current_a=mix_rms_current_a(tasks, act, d.spring),
-               peak_velocity_rad_per_s=d.peak_velocity_rad_per_s, method=d.method, _design=d)
+               peak_velocity_rad_per_s=d.peak_velocity_rad_per_s, method=d.method, status=d.status, _design=d)
     return row
 
 
@@ -258,7 +276,10 @@ class Selection:
         model's energy: eq. 8 for ``"true"``, eq. 9 for ``"convex"``), ``energy_convex_j``
         (eq. 9), ``energy_exact_j`` (eq. 8), ``energy_no_regen_j`` — all per cycle, weighted mean
         over the tasks [J] — ``rms_current_a`` (activity mix, with friction) and
-        ``peak_velocity_rad_per_s``, and ``method`` (the solver of a design; empty without one).
+        ``peak_velocity_rad_per_s``, ``method`` and ``status`` (the solver of a design and what it
+        knows: ``"optimal"``, or ``"bounded"`` for eq. 10's spring on the true model with a gap to its
+        certified bound; empty without a design). A motor whose record cannot be modelled (e.g. no
+        viscous friction) has rows with ``binding`` "not modelled: …".
     best : pandas.DataFrame
         The best feasible candidate of each motor (lowest ``energy_j``), with the motor's size measure,
         its hour-long winding temperature (eq. 6, NaN without thermal data), the motor's maximum
@@ -362,9 +383,10 @@ def design_actuator(tasks, motors=None, gear_ratios=None, *, weights=None, coulo
     progress : bool, default True
         Show a tqdm progress bar.
     model : {"true", "convex"}, default "true"
-        ``"true"``: each spring minimises eq. 8 under every limit with friction kept (linear
-        springs, ``segments=1``). ``"convex"``: the paper's stand-in (eq. 9, limits with friction
-        neglected; needed for ``segments > 1``), every design checked with friction kept.
+        ``"true"``: each spring minimises eq. 8 under every limit with friction kept (a linear
+        spring exactly; eq. 10's spring, ``segments > 1``, with its certified bound, see
+        :func:`~seadesign.design.design_spring`). ``"convex"``: the paper's stand-in (eq. 9, limits
+        with friction neglected), every design checked with friction kept.
     **design_kwargs
         More arguments of :func:`~seadesign.design.design_spring` (``objective``, ``aggregate``,
         ``compliance_tolerance``, ``max_torque_nm``, ...).
@@ -395,7 +417,9 @@ def design_actuator(tasks, motors=None, gear_ratios=None, *, weights=None, coulo
                       else [gear_ratios])
     if np.any(ratios <= 0):
         raise ValueError(f"gear_ratios must be positive, got min {ratios.min()!r}")
-    bad = set(limits) - set(LIMITS) if not isinstance(limits, str) else {limits}
+    if isinstance(limits, str) or not isinstance(limits, (list, tuple, set, frozenset)):
+        raise TypeError(f"limits must be a sequence of names from {LIMITS}, got {limits!r:.80}")
+    bad = {x for x in limits if not isinstance(x, str)} or set(limits) - set(LIMITS)
     if bad:
         raise ValueError(f"limits must be a sequence of {LIMITS}, got {sorted(bad)!r}")
     if size not in SIZE_MEASURES:
@@ -407,13 +431,20 @@ def design_actuator(tasks, motors=None, gear_ratios=None, *, weights=None, coulo
     if model not in ("true", "convex"):
         raise ValueError(f"model must be 'true' (eq. 8, limits with friction kept) or 'convex' (the paper's "
                          f"stand-in), got {model!r}")
-    if model == "true" and segments > 1:
-        raise ValueError(f"design_actuator(model='true') designs linear springs; segments={segments} needs "
-                         "model='convex' (the stand-in; its designs are checked with friction kept)")
     ambient_temperature_c = as_float("ambient_temperature_c", ambient_temperature_c)
     if not ABSOLUTE_ZERO_C < ambient_temperature_c < MODEL_CEILING_C:
         raise ValueError(f"ambient_temperature_c must be a temperature in ({ABSOLUTE_ZERO_C}, {MODEL_CEILING_C}) °C, "
                          f"got {ambient_temperature_c!r}")
+    if transmission is not None and not isinstance(transmission, dict):
+        raise TypeError(f"transmission must be a dict of actuator_from_motor keywords, got {transmission!r:.80}")
+    unknown = sorted(set(transmission or {}) - _TRANSMISSION_KEYS)
+    if unknown:
+        raise TypeError(f"transmission: unknown keyword(s) {unknown}; allowed: {sorted(_TRANSMISSION_KEYS)}")
+    if n_jobs is not None:
+        n_jobs = as_int("n_jobs", n_jobs)
+        if n_jobs == 0 or n_jobs < -1:
+            raise ValueError(f"n_jobs must be a positive number of workers or -1 (all cores), got {n_jobs!r}")
+    progress = as_bool("progress", progress)
     base = dict(coulomb_friction_nm=as_nonnegative("coulomb_friction_nm", coulomb_friction_nm),
                 gear_efficiency=as_positive("gear_efficiency", gear_efficiency),
                 direction_dependent=as_bool("direction_dependent", direction_dependent), **(transmission or {}))
@@ -465,8 +496,11 @@ def _motors(motors) -> list:
         items = list(motors.values())
     elif isinstance(motors, (str, Motor)):
         items = [motors]
-    else:
+    elif isinstance(motors, (list, tuple)):
         items = list(motors)
+    else:
+        raise TypeError(f"motors must be a motor name, a Motor, a dict or a sequence of them, got "
+                        f"{type(motors).__name__} {motors!r:.60}")
     if not items:
         raise ValueError("motors must name at least one motor, got an empty sequence")
     cat = None

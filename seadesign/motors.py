@@ -43,6 +43,7 @@ from .parameters import ActuatorParams, DuplicateKeyError, ThermalParams, _yaml_
 __all__ = [
     "Motor",
     "MissingThermalDataError",
+    "MissingMotorDataError",
     "MotorCatalogueError",
     "catalogue_dir",
     "load_catalogue",
@@ -63,6 +64,14 @@ class MissingThermalDataError(ValueError):
 
     A subclass of :class:`ValueError` of its own, so that a caller reporting "no thermal
     data" as NaN catches only this, never a malformed argument such as a NaN ambient.
+    """
+
+
+class MissingMotorDataError(ValueError):
+    """A motor record lacks a field the actuator model needs (:func:`actuator_from_motor`).
+
+    Its own subclass of :class:`ValueError`, so that a sweep over a catalogue reports such a motor
+    as not modelled (with this message) while a malformed argument still raises.
     """
 
 
@@ -377,11 +386,11 @@ def actuator_from_motor(m: Motor, gear_ratio: float, *, coulomb_friction_nm: flo
     b_t = as_nonnegative("transmission_viscous_nm_s_per_rad", transmission_viscous_nm_s_per_rad)
     b_m = m.viscous_friction_nm_s_per_rad
     if b_m is None:
-        raise ValueError(f"motor {m.name!r}: no viscous friction: needs viscous_nm_s_per_rad, or "
+        raise MissingMotorDataError(f"motor {m.name!r}: no viscous friction: needs viscous_nm_s_per_rad, or "
                          f"no_load_current_a and no_load_speed_rad_per_s")
     if max_velocity_rad_per_s is None:
         if m.max_speed_rad_per_s is None:
-            raise ValueError(f"motor {m.name!r}: max_speed_rad_per_s is not published "
+            raise MissingMotorDataError(f"motor {m.name!r}: max_speed_rad_per_s is not published "
                              f"({m.not_published.get('max_speed_rad_per_s', '')}); pass "
                              f"max_velocity_rad_per_s (a number, or 'no_load')")
         w_max = m.max_speed_rad_per_s
@@ -389,7 +398,7 @@ def actuator_from_motor(m: Motor, gear_ratio: float, *, coulomb_friction_nm: flo
         if max_velocity_rad_per_s != "no_load":
             raise ValueError(f"max_velocity_rad_per_s must be a number or 'no_load', got {max_velocity_rad_per_s!r}")
         if m.no_load_speed_rad_per_s is None:
-            raise ValueError(f"motor {m.name!r}: no_load_speed_rad_per_s is not published")
+            raise MissingMotorDataError(f"motor {m.name!r}: no_load_speed_rad_per_s is not published")
         w_max = m.no_load_speed_rad_per_s
     else:
         w_max = as_positive("max_velocity_rad_per_s", max_velocity_rad_per_s)

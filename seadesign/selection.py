@@ -462,11 +462,7 @@ def select_drives(tasks, catalogue=None, *, weights=None, manufacturers=None, vo
 
 def _tasks(tasks, weights):
     """``as_tasks`` with errors naming ``tasks`` (the argument of the function called)."""
-    try:
-        return as_tasks(tasks, weights)
-    except (TypeError, ValueError) as exc:
-        msg = str(exc)
-        raise type(exc)(msg.replace("traj must", "tasks must", 1) if msg.startswith("traj") else f"tasks: {msg}") from None
+    return as_tasks(tasks, weights, name="tasks")
 
 
 def _verify(cat, table, rows, tasks, limits, max_elongation_rad, model_kw, irms_limits, direction_dependent,

@@ -336,9 +336,8 @@ def test_co_selection_matches_brute_force():
     assert sel.winner == sel.best.sort_values("energy_convex_j").iloc[0]["motor"]
 
 
-def test_co_selection_refuses_a_nonlinear_spring_on_the_true_model_by_name():
-    with pytest.raises(ValueError, match="segments=6 needs model='convex'"):
-        design_actuator([WALK], MOTORS, RATIOS, coulomb_friction_nm=0.036, segments=6, progress=False)
+def test_co_selection_refuses_an_unknown_model_by_name():
+    # (a nonlinear spring on the true model is designed now: tests/test_r3_regressions.py)
     with pytest.raises(ValueError, match="model must be"):
         design_actuator([WALK], MOTORS, RATIOS, coulomb_friction_nm=0.036, model="exact", progress=False)
 

@@ -2577,7 +2577,9 @@ def test_actuator_table():
            ("coulomb_friction_nm", "0.02"), ("coulomb_friction_nm", None), ("gear_efficiency", 0.0),
            ("gear_efficiency", 1.5), ("gear_efficiency", NAN), ("gear_efficiency", "0.9"), ("gear_efficiency", True),
            ("direction_dependent", "yes"), ("inductance", "yes"), ("segments", 0), ("segments", "2"),
-           ("segments", 2.5), ("segments", 2), ("limits", ["bogus"]), ("limits", "velocity"), ("limits", [3]),
+           ("segments", 2.5), ("limits", ["bogus"]), ("limits", "velocity"), ("limits", [3]), ("limits", None),
+           ("tasks", [SIN1, "x"]), ("motors", 3), ("transmission", "x"), ("transmission", {"bogus": 1}),
+           ("n_jobs", "x"), ("n_jobs", 0), ("progress", "x"),
            ("size", "bogus"), ("size", "mass_kg"), ("model", "bogus"), ("model", None), ("motors", []),
            ("motors", ["nope"]), ("motors", [3]), ("motors", "nope"), ("motors", {}), ("weights", [-1.0]),
            ("weights", [NAN]), ("weights", ["1"]), ("weights", [1.0, 2.0]), ("max_elongation_rad", -1.0),
@@ -2614,6 +2616,11 @@ def test_actuator_table():
     # mix_rms_current_a
     tk = [design.Task(SIN1)]
     classify(m, "mix_rms_current_a(act=None)", actsel.mix_rms_current_a, tk, None, 0.008, names="act", check=REFUSE)
+    for t_bad in (None, [], [None], [SIN1, "x"]):  # (round 3: these raised "not iterable" or returned 0.0)
+        classify(m, f"mix_rms_current_a(tasks={_bad_label(t_bad)})", actsel.mix_rms_current_a, t_bad, ACT, 0.008,
+                 names="tasks", check=REFUSE)
+    classify(m, "candidate_actuator(m=None)", actsel.candidate_actuator, None, 50.0, coulomb_friction_nm=0.02,
+             names="m", check=REFUSE)
     for s in [NAN, -0.01, INF, "0.01", None]:
         classify(m, f"mix_rms_current_a(spring={_bad_label(s)})", actsel.mix_rms_current_a, tk, ACT, s,
                  names=("spring", "compliance"), check=REFUSE)
@@ -2725,15 +2732,21 @@ def test_drive_limits_table():
     wtl = drive_limits.winding_temperature_limit
     for args, nm in [((NAN, ACT, THERM), "temperature_c"), (("100", ACT, THERM), "temperature_c"),
                      ((True, ACT, THERM), "temperature_c"), ((20.0, ACT, THERM), "temperature_c"),
-                     ((100.0, ACT, None), "thermal"), ((100.0, ACT, "table_i"), "thermal")]:
+                     ((100.0, ACT, None), "thermal"), ((100.0, ACT, "table_i"), "thermal"),
+                     ((100.0, None, THERM), "actuator")]:
         classify(m, f"winding_temperature_limit{tuple(_bad_label(a)[:20] for a in args)}", wtl, *args, names=nm,
                  check=REFUSE)
     x8 = np.sin(2 * np.pi * np.arange(8) / 8)
     for args, nm in [((x8, NAN), "dt_s"), ((x8, -0.1), "dt_s"), ((x8, 0.0), "dt_s"), ((x8, "0.1"), "dt_s"),
                      (([], 0.1), "x"), (([1.0, NAN, 2.0], 0.1), "x"), (([1.0, INF, 2.0], 0.1), "x"),
-                     ((x8, 0.1, -1), "max_harmonic"), ((x8, 0.1, 2.5), "max_harmonic")]:
+                     ((x8, 0.1, -1), "max_harmonic"), ((x8, 0.1, 2.5), "max_harmonic"), ((None, 0.1), "x"),
+                     (("abc", 0.1), "x"), (([[1.0, 2.0], [3.0]], 0.1), "x"), ((np.array([True, False, True]), 0.1), "x")]:
         classify(m, f"spectral_derivative({_bad_label(args[0])}, {args[1:]!r})", drive_limits.spectral_derivative,
                  *args, names=nm, check=REFUSE)
+
+    for v in (None, "walk", np.zeros(8)):  # (round 3: AttributeError before)
+        classify(m, f"bandwidth_harmonic({_bad_label(v)})", drive_limits.bandwidth_harmonic, v, names="traj",
+                 check=REFUSE)
 
     # (b) valid limits against eq. 1/5/6/9 written out and a compliance grid
     tr, act = _elastic_traj(7, scale=0.3), ACT

@@ -79,6 +79,10 @@ def bandwidth_harmonic(traj) -> int:
         :math:`K \ge 1`.
     """
     from .._cache import cached_on
+    from ..trajectories import LoadTrajectory
+
+    if not isinstance(traj, LoadTrajectory):
+        raise TypeError(f"traj must be a LoadTrajectory, got {type(traj).__name__}")
 
     def make():
         k = 1
@@ -107,7 +111,16 @@ def spectral_derivative(x, dt_s: float, max_harmonic: int | None = None) -> np.n
     max_harmonic : int, optional
         Keep harmonics ``0 … max_harmonic`` only (:func:`bandwidth_harmonic`); all by default.
     """
-    x = np.asarray(x, dtype=float)
+    from .._checks import as_array, as_int, as_positive
+
+    try:
+        nd = np.ndim(x)
+    except ValueError:  # ragged: as_array names it
+        nd = 1
+    x = as_array("x", x, ndim=nd if nd in (1, 2) else 1, min_length=2)
+    dt_s = as_positive("dt_s", dt_s)
+    if max_harmonic is not None:
+        max_harmonic = as_int("max_harmonic", max_harmonic, minimum=0)
     if x.ndim == 1:
         return spectral_derivatives(x, dt_s, max_harmonic)[1]
     return np.stack([spectral_derivatives(x[:, k], dt_s, max_harmonic)[1] for k in range(x.shape[1])], axis=1)
@@ -221,8 +234,11 @@ def winding_temperature_limit(temperature_c: float, actuator, thermal) -> Windin
         Its ``bound`` is :math:`\sqrt{\Delta T/(R_{m@a}R_{th}(1 + \alpha_{Cu}\Delta T))}` [A].
     """
     from .._checks import as_float
-    from ..parameters import ThermalParams
+    from ..parameters import ActuatorParams, ThermalParams
 
+    if not isinstance(actuator, ActuatorParams):
+        raise TypeError(f"actuator must be ActuatorParams (needed by max_winding_temperature_c), got "
+                        f"{type(actuator).__name__}")
     if not isinstance(thermal, ThermalParams):
         raise TypeError(f"thermal must be a ThermalParams (needed by max_winding_temperature_c), got "
                         f"{type(thermal).__name__} {thermal!r}")

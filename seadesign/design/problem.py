@@ -65,7 +65,7 @@ class Task:
             raise TypeError(f"name must be a str, got {type(self.name).__name__} {self.name!r}")
 
 
-def as_tasks(traj, weights=None) -> list[Task]:
+def as_tasks(traj, weights=None, *, name: str = "traj") -> list[Task]:
     """Normalise a trajectory, a :class:`Task` or a sequence of them (with optional weights) to tasks.
 
     Parameters
@@ -74,6 +74,8 @@ def as_tasks(traj, weights=None) -> list[Task]:
         The task(s).
     weights : sequence of float, optional
         One weight per task (overrides the tasks' own); see :func:`normalised`.
+    name : str, default "traj"
+        The argument's name in the caller's vocabulary (``"tasks"`` for ``design_actuator``), for errors.
     """
     if weights is None and type(traj) is LoadTrajectory:  # the common call: the trajectory's own task (cached)
         task = traj.__dict__.get("_task")
@@ -88,15 +90,15 @@ def as_tasks(traj, weights=None) -> list[Task]:
     elif isinstance(traj, (list, tuple)):
         items = list(traj)
         if not items:
-            raise ValueError("traj must hold at least one trajectory, got an empty sequence")
+            raise ValueError(f"{name} must hold at least one trajectory, got an empty sequence")
     else:
-        raise TypeError(f"traj must be a LoadTrajectory, a Task or a sequence of them, got {type(traj).__name__}")
+        raise TypeError(f"{name} must be a LoadTrajectory, a Task or a sequence of them, got {type(traj).__name__}")
     if weights is not None:
         if isinstance(weights, (str, bytes)) or not hasattr(weights, "__len__"):
             raise TypeError(f"weights must be a sequence of numbers, got {weights!r}")
         w = list(weights)
         if len(w) != len(items):
-            raise ValueError(f"weights must have one value per trajectory ({len(items)}), got {len(w)}")
+            raise ValueError(f"weights must have one value per trajectory of {name} ({len(items)}), got {len(w)}")
     tasks = []
     for k, item in enumerate(items):
         if isinstance(item, Task):
@@ -104,7 +106,7 @@ def as_tasks(traj, weights=None) -> list[Task]:
         elif isinstance(item, LoadTrajectory):
             task = Task(item, 1.0 if weights is None else weights[k], None, item.label)
         else:
-            raise TypeError(f"traj[{k}] must be a LoadTrajectory or a Task, got {type(item).__name__}")
+            raise TypeError(f"{name}[{k}] must be a LoadTrajectory or a Task, got {type(item).__name__}")
         tasks.append(task)
     if sum(t.weight for t in tasks) <= 0:
         raise ValueError("weights must not all be zero")
