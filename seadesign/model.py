@@ -40,6 +40,7 @@ from .springs import as_spring
 from .trajectories import LoadTrajectory
 
 __all__ = [
+    "inertial_work_j",
     "eq7_motor_velocity",
     "motor_acceleration",
     "coulomb_sign",
@@ -543,6 +544,32 @@ def electrical_power_w(traj: LoadTrajectory, actuator: ActuatorParams, spring, f
     """
     dq, tau = _motor_state(traj, actuator, spring, friction)
     return _power(tau, dq, actuator.motor_constant_nm_per_sqrt_w ** 2)
+
+
+def inertial_work_j(traj: LoadTrajectory, actuator: ActuatorParams, spring) -> float:
+    r"""Net work of the rotor inertia over the trajectory, :math:`\Delta t\sum_i J_m\ddot q_{m,i}\dot q_{m,i}` [J].
+
+    Zero for every periodic motion whose acceleration is the derivative of its velocity (a linear
+    spring on a periodic reading, to rounding): the kinetic energy returns to its start. Not zero
+    for eq. 10's spring, whose motor velocity jumps where the torque crosses a breakpoint: the
+    per-sample model (:func:`motor_acceleration_rad_per_s2`) neglects the jumps' impulses, so its
+    eq. 8 holds this much work that no real rotor gives back (or takes) over the cycle.
+
+    Parameters
+    ----------
+    traj : LoadTrajectory
+        Load trajectory: joint position, torque and their derivatives per sample.
+    actuator : ActuatorParams
+        Motor and transmission parameters (Table I).
+    spring : LinearSpring, PiecewiseLinearSpring or float
+        Series spring, or a linear spring's compliance [rad/(N·m)].
+    """
+    _check(traj, actuator)
+    alpha = compliance_samples(traj, spring)
+    r = actuator.gear_ratio
+    dq = _eq7(traj.velocity_rad_per_s, traj.torque_rate_nm_per_s, alpha, r)
+    ddq = _acceleration(traj, spring, alpha, r)
+    return traj.dt_s * actuator.inertia_kg_m2 * float(np.sum(ddq * dq))
 
 
 # the affine parts live in seadesign.affine (they evaluate the kernels above); importable from here as before

@@ -98,5 +98,5 @@ def test_design_actuator_designs_eq10_springs_on_the_true_model():
     assert row["feasible"] and row["status"] in ("optimal", "bounded")
     d = sel.designs[U8[0]]
     assert d.model == "true" and d.certificate is not None
-    assert d.certificate.lower_bound_j <= d.energy_exact_j * (1 + 1e-9)
+    assert d.certificate.lower_bound_j <= d.objective_value * (1 + 1e-9)
     assert row["energy_exact_j"] == pytest.approx(d.energy_exact_j, rel=1e-12)

@@ -1,7 +1,9 @@
-"""Eq. 10's nonlinear spring against the true model (``design_spring(segments=m, model="true")``) and brute force.
+r"""Eq. 10's nonlinear spring against the true model (``design_spring(segments=m, model="true")``) and brute force.
 
 The reference is written again from the paper's equations (eqs. 7, 1, 5, 8, with each sample at
-the compliance of the torque segment that holds it) in plain numpy — no code shared with
+the compliance of the torque segment that holds it; the solver's objective is eq. 8 less the net
+inertial work :math:`\Delta t\sum J_m\ddot q_m\dot q_m`, which eq. 10's neglected breakpoint impulses
+would return) in plain numpy — no code shared with
 :mod:`seadesign.design.true_segments` or :mod:`seadesign.model` — and minimised over a dense grid of
 the segments' compliances, refined locally. What must hold whatever the solver's status:
 
@@ -21,8 +23,6 @@ from test_true_model import spring_like
 import seadesign as sd
 import seadesign.data
 from seadesign.design import FEASIBILITY_RTOL, InfeasibleDesignError, SolverError, design_spring
-
-GAPS = []  # (case, relative gap) of every design below, for the largest certified gap (printed by the last test)
 
 
 def reference(traj, act, breakpoints, alpha):
@@ -51,8 +51,12 @@ def reference(traj, act, breakpoints, alpha):
         lengths[0] += max(0.0, min(b[0], hi) - lo)  # below the first breakpoint: the first segment extends
         lengths[-1] += max(0.0, hi - max(b[-1], lo))
         return np.abs(lengths @ alpha)
+    energy = traj.dt_s * (current * volt).sum(axis=0)
+    residue = traj.dt_s * (act.inertia_kg_m2 * ddq * dq).sum(axis=0)  # the net inertial work (zero if periodic)
     return {
-        "energy": traj.dt_s * (current * volt).sum(axis=0),
+        "energy": energy - residue,  # what the solver minimises: eq. 8, kinetic energy closed over the cycle
+        "eq8": energy,  # eq. 8 per sample, as the kernels compute it
+        "residue": residue,
         "max_velocity_rad_per_s": np.abs(dq).max(axis=0),
         "max_torque_nm": np.abs(tau_m).max(axis=0),
         "max_current_a": np.abs(current).max(axis=0),
@@ -144,12 +148,13 @@ def test_segments_true_design_against_brute_force(seed, m, which, factor):
     ref = reference(traj, act, b, alpha[:, None])
     for key, bound in limits.items():
         assert ref[key][0] <= bound * (1 + FEASIBILITY_RTOL) + 1e-12, key
-    # the reported energy is eq. 8 at the returned spring (rounding of a sum of n terms)
+    # the reported energies at the returned spring: eq. 8 per sample, and less the net inertial work (rounding)
+    assert d.energy_exact_j == pytest.approx(float(ref["eq8"][0]), rel=1e-9, abs=1e-12)
     assert d.objective_value == pytest.approx(float(ref["energy"][0]), rel=1e-9, abs=1e-12)
+    assert d.certificate.kinetic_residue_j == pytest.approx(float(ref["residue"][0]), rel=1e-9, abs=1e-12)
     cert = d.certificate
     assert cert.gap_j >= -1e-9 * abs(cert.energy_j)
     assert d.status == ("optimal" if cert.certified_optimal else "bounded")
-    GAPS.append(((seed, m, which), cert.gap_rel, cert.certified_optimal))
     if expected is None:  # a feasible set narrower than the grid's step: nothing to compare
         return
     slack = 1e-9 * (abs(expected[1]) + 1e-9)
@@ -163,6 +168,7 @@ def test_segments_true_design_against_brute_force(seed, m, which, factor):
 def test_cases_exercise_binding_couplings_and_certificates():
     """The table above is not vacuous: certified optima with a binding coupling, and designs with a duality gap."""
     certified = bounded = 0
+    gaps = []
     for seed, m, which, factor in CASES:
         traj, act, b, hi, limits = _case(seed, m, which, factor)
         try:
@@ -173,20 +179,49 @@ def test_cases_exercise_binding_couplings_and_certificates():
         binding = any(np.array(list(d.certificate.multipliers.values())) > 0)
         certified += d.certificate.certified_optimal and binding
         bounded += not d.certificate.certified_optimal
+        gaps.append((d.certificate.gap_rel, (seed, m, which)))
+    print(f"\n{len(gaps)} designs, {certified} certified with a binding coupling, {bounded} bounded; largest gap "
+          f"{100 * max(gaps)[0]:.4g} % at {max(gaps)[1]}")  # the closing note's "largest certified gap"
     assert certified >= 2 and bounded >= 2
 
 
 def test_the_true_design_beats_the_standin_by_eq8():
-    """Stair-descent ankle, Table I, 8 segments, 5° and the velocity limit: the certified optimum, below the stand-in."""
+    """Stair-descent ankle, Table I, 8 segments, 5° and the velocity limit: the certified optimum, below the stand-in.
+
+    Both compared by the solver's objective, eq. 8 less the net inertial work, from the reference here.
+    """
     traj = sd.data.gait("stairDescent_Riener", "ankle", 70.0)
     act = sd.ActuatorParams.table_i()
     kw = dict(segments=8, max_velocity_rad_per_s=True, max_elongation_rad=math.radians(5))
     standin = design_spring(traj, act, **kw)
     true = design_spring(traj, act, model="true", **kw)
+    b = standin.spring.breakpoints_nm
+    assert np.allclose(true.spring.breakpoints_nm, b)
+    e_standin = float(reference(traj, act, b, standin.spring.compliances_rad_per_nm[:, None])["energy"][0])
+    e_true = float(reference(traj, act, b, true.spring.compliances_rad_per_nm[:, None])["energy"][0])
     assert true.certificate.certified_optimal
-    assert true.energy_exact_j < standin.energy_exact_j
-    assert true.certificate.lower_bound_j <= true.energy_exact_j * (1 + 1e-9)
+    assert e_true < e_standin
+    assert true.objective_value == pytest.approx(e_true, rel=1e-9)
+    assert true.certificate.lower_bound_j <= e_true * (1 + 1e-9)
     assert "max_elongation_rad" in true.active_constraints
+
+
+def test_the_per_sample_eq8_would_reward_the_neglected_impulses():
+    """Walking ankle, EC-4pole 30 at r = 300, 0.7 each way, 12 segments, 0.5 rad: the per-sample eq. 8 of the
+    design stays near the linear optimum's instead of the -78 J an optimiser of the per-sample sum reaches."""
+    from seadesign import motors
+
+    cat = motors.load_catalogue()
+    name = [k for k in cat if "ec4pole30" in k][0]
+    act = motors.actuator_from_motor(cat[name], 300.0, coulomb_friction_nm=0.0).with_gear_efficiency(
+        0.7, direction_dependent=True)
+    traj = sd.data.gait("walk_Winter", "ankle", 80.0)
+    d = design_spring(traj, act, segments=12, model="true", max_elongation_rad=0.5)
+    lin = design_spring(traj, act, model="true", max_elongation_rad=0.5)
+    ref = reference(traj, act, d.spring.breakpoints_nm, d.spring.compliances_rad_per_nm[:, None])
+    assert d.objective_value <= lin.energy_exact_j * (1 + 1e-9)  # every linear spring is one of these
+    assert ref["eq8"][0] > 0.5 * lin.energy_exact_j  # no perpetual motion: the walking ankle does net work
+    assert d.energy_exact_j == pytest.approx(float(ref["eq8"][0]), rel=1e-9)
 
 
 def test_segments_true_refuses_what_it_does_not_cover():
@@ -197,9 +232,15 @@ def test_segments_true_refuses_what_it_does_not_cover():
         design_spring(traj, sd.ActuatorParams.table_i(), model="true", segments=4, objective="rms_velocity")
 
 
-def test_zz_largest_gap():
-    """Print the certificates' gaps over the table (the closing note's "largest certified gap")."""
-    assert GAPS, "the brute-force table ran no design"
-    worst = max(GAPS, key=lambda g: g[1])
-    print(f"\n{len(GAPS)} designs; certified optimal: {sum(g[2] for g in GAPS)}; largest gap {100 * worst[1]:.4g} % "
-          f"at {worst[0]}")
+def test_inertial_work_is_zero_for_a_linear_spring_and_the_reference_for_eq10():
+    from seadesign.model import inertial_work_j
+
+    traj = sd.data.gait("walk_Winter", "ankle", 70.0)  # read periodically: q̈ is the derivative of q̇
+    act = sd.ActuatorParams.table_i()
+    e = sd.energy_exact(traj, act, 0.004)
+    assert abs(inertial_work_j(traj, act, 0.004)) <= 1e-9 * abs(e)
+    b = np.linspace(traj.torque_nm.min(), traj.torque_nm.max(), 5)
+    alpha = np.array([0.002, 0.006, 0.001, 0.004])
+    want = float(reference(traj, act, b, alpha[:, None])["residue"][0])
+    assert abs(want) > 1e-3 * abs(e)  # the jumps' work is not negligible here, so the comparison means something
+    assert inertial_work_j(traj, act, sd.PiecewiseLinearSpring(b, alpha)) == pytest.approx(want, rel=1e-9)

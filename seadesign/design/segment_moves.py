@@ -56,8 +56,11 @@ def descend(segs, cp, alpha, obj, sweeps=60):
                 subs.append((float(sg.a2[1 + q]), sg.A1[1 + q], sg.A0[1 + q], float(rhs[cp.nl + q] - others)))
             if not lo.size:
                 continue
-            best = minimize_pieces(sg.pos, sg.state_of_point, float(obj @ sg.a2), obj @ sg.A1, obj @ sg.A0, lo, hi,
-                                   subs)
+            try:
+                best = minimize_pieces(sg.pos, sg.state_of_point, float(obj @ sg.a2), obj @ sg.A1, obj @ sg.A0, lo, hi,
+                                       subs)
+            except ValueError:  # unbounded on this segment's set without the multipliers: keep its compliance
+                continue
             if best is None:
                 continue
             old = float(obj @ chans[s])

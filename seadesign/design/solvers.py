@@ -210,15 +210,31 @@ def _run_true_segments(req):
     elapsed = time.perf_counter() - t0
     check_returned(table, float(np.min(alpha)), float(np.max(alpha)), req.lower, req.upper,
                    "true model (segments)")
-    if not abs(energy - cert.energy_j) <= 1e-9 * magnitude + 1e-300:
+    residue = _kinetic_residue_j(req.tasks, req.actuator, spring, req.scales, weights)
+    cert.kinetic_residue_j = residue
+    if not abs(energy - residue - cert.energy_j) <= 1e-9 * magnitude + 1e-300:
         raise SolverError(f"the segment solver's energy {cert.energy_j!r} J differs from eq. 8 evaluated by the "
-                          f"model {energy!r} J", "inconsistent")
+                          f"model less the net inertial work, {energy - residue!r} J", "inconsistent")
     status = "optimal" if cert.certified_optimal else "bounded"
-    d = SpringDesign(spring, req.objective.labels, energy, table, "bounded",
-                     "Lagrangian dual bound + exact coordinate descent (eq. 8)", status, elapsed, req.tasks,
+    d = SpringDesign(spring, req.objective.labels, cert.energy_j, table, "bounded",
+                     "Lagrangian dual bound + exact coordinate descent (eq. 8, kinetic energy closed)", status,
+                     elapsed, req.tasks,
                      req.actuator, None, constraint_list=req.constraints, scales=req.scales, model="true")
     d.certificate = cert
     return d
+
+
+def _kinetic_residue_j(tasks, actuator, spring, scales, weights):
+    """:func:`~seadesign.model.inertial_work_j`, weighted over tasks × scales [J]."""
+    from ..model import inertial_work_j
+    from .report import _scaled
+
+    total, k = 0.0, 0
+    for t in tasks:
+        for s in scales:
+            total += weights[k] * inertial_work_j(t.trajectory, t.actuator or actuator, _scaled(spring, s))
+            k += 1
+    return total
 
 
 # ---------------------------------------------------------------------------- the paper's stand-in

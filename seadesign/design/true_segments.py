@@ -8,6 +8,24 @@ the Coulomb sign kept is a sum over segments,
 
 each :math:`f_s` a one-dimensional piecewise quadratic with its pieces between the standstill
 windows of that segment's samples (as for a linear spring, :mod:`~seadesign.design.true_model`).
+
+**The kinetic energy is closed over the cycle.** Eq. 10's spring makes the motor velocity jump
+where the torque crosses a breakpoint (the compliance steps there, and :math:`\dot q_m = r(\dot q_l
+- \alpha(\tau)\dot\tau_l)`); the per-sample model neglects those impulses, so its inertial power
+:math:`J_m\ddot q_m\dot q_m` no longer sums to zero over the cycle, as it must for any periodic
+motion. Summed per segment it can even be concave and unbounded in the compliance: an optimiser
+of the per-sample eq. 8 then "gains" energy from the neglected jumps (e.g. -78 J against 62 J for
+the best linear spring on the walking ankle with a 0.7-each-way gear), a perpetual-motion artefact.
+This solver therefore minimises
+
+.. math:: E'(\alpha) = E(\alpha) - \Delta t\sum_i J_m\ddot q_{m,i}\dot q_{m,i},
+
+eq. 8 with the net inertial work removed, which is zero for every linear spring on a periodic
+reading (spectral derivatives) and is what the paper's eq. 9 assumes when it drops the kinetic
+term. The design reports both: ``energy_exact_j`` is the kernels' per-sample eq. 8, the
+certificate's ``energy_j`` is :math:`E'` and ``kinetic_residue_j`` the difference. Every segment's
+:math:`E'` is convex per piece (the cross term left is the viscous one, :math:`b_m r^2\dot\tau_l^2 \ge 0`).
+
 Every peak limit with friction kept (velocity, torque, current, voltage) is a union of intervals
 :math:`F_s` of one segment's compliance. Only the peak elongation (two linear rows
 :math:`g^\pm\cdot\alpha \le e`, :class:`~seadesign.design.separable.Elongation`) and the RMS
@@ -93,7 +111,11 @@ class SegmentCertificate(SimpleNamespace):
     Attributes
     ----------
     energy_j : float
-        Eq. 8 of the design, by the solver's sums [J].
+        :math:`E'` of the design, eq. 8 with the cycle's net inertial work removed (module docstring),
+        by the solver's sums [J]: what is minimised and bounded.
+    kinetic_residue_j : float
+        The net inertial work :math:`\\Delta t\\sum J_m\\ddot q_m\\dot q_m` of the design's per-sample
+        model [J]: eq. 8 by the kernels is ``energy_j + kinetic_residue_j``.
     lower_bound_j : float
         The best Lagrangian dual bound: no spring of these segments meeting every limit with
         friction kept costs less [J].
@@ -144,24 +166,37 @@ class _Segment:
         a0 = weights @ self.A0
         lo = self.set_lo if set_lo is None else set_lo
         hi = self.set_hi if set_hi is None else set_hi
-        best = minimize_pieces(self.pos, self.state_of_point, a2, a1, a0, lo, hi, sublevels)
+        try:
+            best = minimize_pieces(self.pos, self.state_of_point, a2, a1, a0, lo, hi, sublevels)
+        except ValueError:  # concave (or falling) without an upper end: see _unbounded
+            raise _Unbounded() from None
         return None if best is None else (best[0], best[1])
+
+
+class _Unbounded(Exception):
+    """A segment's eq. 8 (or Lagrangian) decreases without bound as its compliance grows."""
 
 
 def _sample_channels(blk, quad, b):
     r"""Per-sample coefficients of every channel of scenario ``b`` (eq. 8, then each quadratic coupling).
 
     Returns a function of the Coulomb offsets :math:`c_i = T_{0,i} + \mu_i\sigma_i` giving ``(K, 3, n)``:
-    :math:`a_2, a_1, a_0` of eq. 8's :math:`w(\tau_m^2/k_m^2 + \tau_m\dot q_m)` with
+    :math:`a_2, a_1, a_0` of eq. 8's :math:`w(\tau_m^2/k_m^2 + (\tau_m - J_m\ddot q_m)\dot q_m)` (the
+    kinetic energy closed over the cycle, module docstring) with
     :math:`\tau_m = c + T_1\alpha`, :math:`\dot q_m = u + v\alpha`; of the mean square current
     :math:`\tau_m^2/(n k_t^2)` for an RMS-current coupling of this scenario; of :math:`\dot q_m^2/n`
     for an RMS-velocity one; zeros for another scenario's coupling.
     """
     km2, w, kt2, n = blk.km2, blk.w, blk.kt * blk.kt, blk.n
     u, v, T1 = blk.u, blk.v, blk.T1
+    # the inertial power J q̈_m q̇_m, with q̈_m = g0 + g1 α: taken out of eq. 8 (its cycle integral is zero)
+    acc = blk.sc.parts.acceleration
+    J = blk.act.inertia_kg_m2
+    k2, k1, k0 = J * acc.slope * v, J * (acc.offset * v + acc.slope * u), J * acc.offset * u
 
     def coefs(c):
-        rows = [(w * (T1 * T1 / km2 + T1 * v), w * (2 * c * T1 / km2 + c * v + T1 * u), w * (c * c / km2 + c * u))]
+        rows = [(w * (T1 * T1 / km2 + T1 * v - k2), w * (2 * c * T1 / km2 + c * v + T1 * u - k1),
+                 w * (c * c / km2 + c * u - k0))]
         for kind, owner in quad:
             if owner != b:
                 z = np.zeros(n)
@@ -347,7 +382,10 @@ def _maximise_dual(segs, cp, record, obj, sweeps=4, steps=40):
     def at(lm):
         nonlocal evals, best_d, best_lam
         evals += 1
-        d, a = _dual_point(segs, cp, lm, obj)
+        try:
+            d, a = _dual_point(segs, cp, lm, obj)
+        except _Unbounded:  # D = -inf here: every multiplier should grow (a supergradient of +inf)
+            return -math.inf, np.full(cp.n, math.inf)
         use = cp.usage(segs, a)
         record(a, use)
         if d > best_d:
@@ -422,6 +460,42 @@ def solve(problem, constraints, lower, upper, start=None):
     """
     segs, quad = _segments(problem, constraints, lower, upper)
     cp = _Couplings(problem, constraints, quad)
+    _implied_caps(segs, cp)
+    try:
+        return _solve(segs, cp, quad, start)
+    except _Unbounded:
+        raise ValueError(
+            "eq. 8 of eq. 10's spring decreases without bound as a segment's compliance grows: within one torque "
+            "segment the kinetic terms of eq. 8 need not cancel over the cycle (the spring's velocity jumps at the "
+            "breakpoints, whose impulses eq. 10 neglects), so nothing but a limit holds the compliance: give "
+            "max_compliance_rad_per_nm or max_elongation_rad") from None
+
+
+def _implied_caps(segs, cp):
+    """Each segment's largest compliance that the elongation rows allow with every other segment at its smallest.
+
+    Valid for every feasible spring (the rows are non-negative), so the sets may be cut there: the
+    Lagrangian is then bounded on every segment that the elongation limit reaches.
+    """
+    if not cp.nl:
+        return
+    low = np.array([sg.set_lo[0] for sg in segs])
+    for s, sg in enumerate(segs):
+        caps = [(cp.e[j] - (cp.G[j] @ low - cp.G[j, s] * low[s])) / cp.G[j, s] for j in range(cp.nl)
+                if cp.G[j, s] > 0]
+        if not caps:
+            continue
+        cap = min(caps)
+        hi = np.minimum(sg.set_hi, cap)
+        keep = sg.set_lo <= hi
+        if not keep.any():
+            raise InfeasibleDesignError(
+                "no spring of these segments meets the peak elongation with friction kept (true model): the "
+                "smallest compliances the peak limits allow already exceed it", ["max_elongation_rad"])
+        sg.set_lo, sg.set_hi = sg.set_lo[keep], hi[keep]
+
+
+def _solve(segs, cp, quad, start):
     K = 1 + len(quad)
     energy = np.zeros(K)
     energy[0] = 1.0
@@ -447,6 +521,8 @@ def solve(problem, constraints, lower, upper, start=None):
         bound, alpha0 = _dual_point(segs, cp, np.zeros(0), energy)
         lam, evals = np.zeros(0), 1
         recorder("dual")(alpha0)
+    if bound == -math.inf:  # no multiplier bounds the Lagrangian: nothing holds some segment's compliance
+        raise _Unbounded()
     if not math.isfinite(bound) or bound > 1e300:
         raise InfeasibleDesignError("no spring of these segments meets the couplings with friction kept (true model): "
                                     "the dual bound grows without limit", [n.split(" (")[0] for n in cp.names])
@@ -504,7 +580,8 @@ def solve(problem, constraints, lower, upper, start=None):
             best_a, best_e = descend(segs, cp, moved_a, energy)
     gap = best_e - bound
     rel = gap / max(abs(best_e), 1e-300)
-    cert = SegmentCertificate(energy_j=best_e, lower_bound_j=float(bound), gap_j=float(gap), gap_rel=float(rel),
+    cert = SegmentCertificate(energy_j=best_e, kinetic_residue_j=None, lower_bound_j=float(bound), gap_j=float(gap),
+                              gap_rel=float(rel),
                               certified_optimal=bool(rel <= CERTIFIED_RTOL),
                               multipliers=dict(zip(cp.names, (float(x) for x in lam))), start=origin,
                               dual_evaluations=evals)
