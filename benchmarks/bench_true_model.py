@@ -4,7 +4,8 @@
 
 Both are timed on the same machine in the same run (the machine is shared: read the ratios,
 not the milliseconds). Workloads: one linear design with the paper's limits at n = 300 and
-3 000 samples (the eq. 9 design takes its one-pass path), and a gear-ratio sweep. The goals
+3 000 samples (the eq. 9 design takes its one-pass path), a gear-ratio sweep, and eq. 10's nonlinear
+spring on both models (reported, no goal). The goals
 (from the design notes): a true-model linear design within 3x the eq. 9 one; a 2 000-ratio
 true-model sweep in 0.2 s. The table says which are met.
 """
@@ -66,6 +67,19 @@ def main(quick: bool = False) -> None:
         t_v = median_time(lambda: gear_ratio_sweep(traj, act, ratios, objective=obj, **lim3), 3)
         print(f"gear sweep, {K} ratios, same limits, objective={obj!r}: {1e3 * t_v:.1f} ms: {t_v / t_e9:.2f}x eq. 9's "
               "(goal: batch speed, <= 2x)")
+    # eq. 10's spring: the stand-in's exact separable solver against the true model's dual bound and descent
+    import math as _m
+
+    for seg in (4, 12):
+        for n in (300, 3000):
+            tr = periodic_task(n)
+            kw = dict(segments=seg, max_velocity_rad_per_s=True, max_elongation_rad=_m.radians(15))
+            t9 = median_time(lambda: design_spring(tr, act, **kw), 3)
+            t8 = median_time(lambda: design_spring(tr, act, model="true", **kw), 3)
+            d8 = design_spring(tr, act, model="true", **kw)
+            print(f"eq. 10 spring, {seg} segments, n={n}: stand-in {1e3 * t9:.1f} ms, true model {1e3 * t8:.1f} ms "
+                  f"({t8 / t9:.1f}x; {d8.status}, gap {100 * max(d8.certificate.gap_rel, 0.0):.2g} %, "
+                  f"{d8.certificate.dual_evaluations} dual evaluations; no goal set)")
     print(f"{'workload':34s} {'eq. 9 [ms]':>11s} {'true [ms]':>10s} {'true/eq.9':>10s}  goal")
     for name, c, t, goal, _ in rows:
         verdict = (f"<= {goal:g}x: {'met' if t / c <= goal else 'NOT met'}" if goal is not None
