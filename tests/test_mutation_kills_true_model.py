@@ -149,6 +149,19 @@ def test_winding_temperature_and_fallback_entries():
     assert out == {}
 
 
+def _inductive_volt(tr, act, alpha, L, w):
+    """R_m i + L di₀/dt + k_t q̇_m per sample (n, K), di₀/dt of the friction-free current of one harmonic at ω."""
+    a = np.atleast_1d(np.asarray(alpha, dtype=float))[None, :]
+    at = ref(tr, act, alpha)
+    r, eta, kt = act.gear_ratio, act.gear_efficiency, act.torque_constant_nm_per_a
+    qd, td = tr.velocity_rad_per_s[:, None], tr.torque_rate_nm_per_s[:, None]
+    qdd, tdd = tr.acceleration_rad_per_s2[:, None], tr.torque_accel_nm_per_s2[:, None]
+    qddd, tddd = -w * w * qd, -w * w * td  # d/dt of q̈ is −ω² q̇ for one harmonic
+    di0 = (act.inertia_kg_m2 * r * (qddd - a * tddd) + act.viscous_nm_s_per_rad * r * (qdd - a * tdd)
+           - td / (r * eta)) / kt
+    return act.resistance_ohm * at["tau"] / kt + L * di0 + kt * at["dq"]
+
+
 def test_inductive_voltage_of_a_sinusoid():
     """|R_m i + L di₀/dt + k_t q̇_m| with di₀/dt of the friction-free current, analytic for one harmonic."""
     tr = _sinusoid()
@@ -156,13 +169,7 @@ def test_inductive_voltage_of_a_sinusoid():
     L, alpha = 2e-3, 0.004
     con = InductiveVoltageLimit(1e3, inductance_h=L)
     table, _, _ = true_model.evaluate_with_friction(normalised(as_tasks(tr)), ACT, [con], alpha)
-    at = ref(tr, ACT, alpha)
-    r, eta, kt = ACT.gear_ratio, ACT.gear_efficiency, ACT.torque_constant_nm_per_a
-    # third derivatives of one harmonic: d/dt of q̈ is −ω² q̇
-    qddd, tddd = -w * w * tr.velocity_rad_per_s, -w * w * tr.torque_rate_nm_per_s
-    di0 = (ACT.inertia_kg_m2 * r * (qddd - alpha * tddd) + ACT.viscous_nm_s_per_rad * r * (
-        tr.acceleration_rad_per_s2 - alpha * tr.torque_accel_nm_per_s2) - tr.torque_rate_nm_per_s / (r * eta)) / kt
-    volt = ACT.resistance_ohm * at["tau"][:, 0] / kt + L * di0 + kt * at["dq"][:, 0]
+    volt = _inductive_volt(tr, ACT, alpha, L, w)[:, 0]
     assert table[con.name][0] == pytest.approx(float(np.max(np.abs(volt))), rel=1e-9)
     with pytest.raises(ValueError, match=re.escape("winding_inductance_h needs a periodic trajectory (di/dt is a "
                                                    "spectral derivative)")):
@@ -325,3 +332,70 @@ def test_elongation_limit_of_a_zero_torque_scenario_forbids_nothing():
     x0, value0 = true_model.solve(problem, [], 0.0, 0.1)
     assert (x, value) == (x0, value0)
     _solve_and_check([tr], None, [1.0], ACT, [ElongationLimit(1e-6)])
+
+
+@pytest.mark.parametrize("scale", [1.0, 0.9])
+@pytest.mark.parametrize("act", [ACT, LOADED.replace(coulomb_nm=0.2)], ids=["table I", "c_l"])
+def test_forbidden_sets_against_point_membership(act, scale):
+    """``_forbidden`` with ``feasible_set``: a probe compliance is in the set exactly where the limit, evaluated
+    sample by sample with the Coulomb sign (0 inside a sample's standstill window), is met. Probes: a grid, every
+    window's centre z_i/s and points half way to its ends, at bounds spread over the limit's range."""
+    from seadesign.design.intervals import feasible_set, in_set
+
+    tr = _traj()
+    problem = DesignProblem(normalised(as_tasks(tr)), act, 1, None, [scale], "sum")
+    blk = true_model._Block(problem.scenarios[0])
+    i = TD != 0
+    z, half = QD[i] / (scale * TD[i]), 1.2e-9 / np.abs(scale * TD[i])
+    probes = np.unique(np.concatenate((np.linspace(-0.2, 0.2, 4001), z, z - 0.5 * half, z + 0.5 * half)))
+    at = ref(tr, act, scale * probes)
+    values = {"v": at["v"], "t": at["t"], "i": at["i"], "u": at["u"],
+              "elong": scale * np.abs(probes) * 12.0}
+    cons = {"v": VelocityLimit, "t": TorqueLimit, "i": CurrentLimit, "u": VoltageLimit, "elong": ElongationLimit}
+    changed = 0
+    for key, make in cons.items():
+        for q in (0.05, 0.3, 0.6, 0.9):
+            bound = float(np.quantile(values[key], q)) * (1 + 1e-7)
+            con = make(bound)
+            lo, hi = true_model._forbidden(blk, con)
+            set_lo, set_hi = feasible_set(lo, hi, -0.2, 0.2)
+            want = values[key] <= bound
+            assert np.array_equal(in_set(probes, set_lo, set_hi), want), (key, q)
+            changed += int(want.any() and not want.all())
+    assert changed == 20
+    # a load torque of 200 N·m at sample 0 sets the peak motor torque near z_0: inside its window the Coulomb term
+    # is off, just below the window it adds to |τ_m|, just above it takes off
+    big = _traj(tau=np.where(np.arange(10) == 0, 200.0, TAU))
+    blk = true_model._Block(DesignProblem(normalised(as_tasks(big)), act, 1, None, [scale], "sum").scenarios[0])
+    z0, h0 = z[0], half[0]
+    near = z0 + h0 * np.array([-3.0, -1.5, -0.9, -0.5, 0.0, 0.5, 0.9, 1.5, 3.0])
+    t_near = ref(big, act, scale * near)["t"]
+    for bound in (t_near[4] * (1 + 1e-9), 0.5 * (t_near[0] + t_near[4]), 0.5 * (t_near[-1] + t_near[4])):
+        for make, f in ((TorqueLimit, 1.0), (CurrentLimit, 1.0 / ACT.torque_constant_nm_per_a)):
+            set_lo, set_hi = feasible_set(*true_model._forbidden(blk, make(bound * f)), -0.2, 0.2)
+            assert np.array_equal(in_set(near, set_lo, set_hi), t_near * f <= bound * f), (bound, make)
+    inside = t_near[2:7] <= t_near[4] * (1 + 1e-9)
+    assert inside.all() and (t_near[0] > t_near[4] * (1 + 1e-6) or t_near[-1] > t_near[4] * (1 + 1e-6))
+
+
+def test_solve_with_the_inductive_voltage_against_a_grid():
+    tr = _sinusoid()
+    w, L = 2 * np.pi * 2.0, 2e-3
+    problem = DesignProblem(normalised(as_tasks(tr)), ACT, 1, None, [1.0], "sum")
+    grid = np.linspace(0.0, 0.03, 6001)
+    x0, _ = true_model.solve(problem, [], 0.0, 0.03)
+    u0 = float(np.max(np.abs(_inductive_volt(tr, ACT, x0, L, w))))
+    u_grid = np.max(np.abs(_inductive_volt(tr, ACT, grid, L, w)), axis=0)
+    bound = 0.5 * (u0 + float(np.min(u_grid)))
+    assert bound < u0
+    con = InductiveVoltageLimit(bound, inductance_h=L)
+    x, value = true_model.solve(problem, [con], 0.0, 0.03)
+    at = ref(tr, ACT, x)
+    assert float(np.max(np.abs(_inductive_volt(tr, ACT, x, L, w)))) <= bound * (1 + 1e-9)
+    assert abs(value - at["e8"][0]) <= 1e-9 * at["mag"][0]
+    e_grid = ref(tr, ACT, grid)["e8"]
+    assert value <= np.min(e_grid[u_grid <= bound]) + 1e-9 * at["mag"][0]
+    with pytest.raises(TypeError, match="^PowerBound$"):
+        from seadesign.design.constraints import PowerBound
+
+        true_model._Block(problem.scenarios[0]).peak_channel(PowerBound(1.0))
