@@ -399,3 +399,39 @@ def test_solve_with_the_inductive_voltage_against_a_grid():
         from seadesign.design.constraints import PowerBound
 
         true_model._Block(problem.scenarios[0]).peak_channel(PowerBound(1.0))
+
+
+def test_windows_states_and_bounds_edge_cases():
+    """The windows' states (ends below x plus the entering ends at x), a sample without a torque rate resting within
+    the threshold (sign 0 below every window), one-point and unbounded compliance ranges."""
+    tr = _traj()
+    for scale in (1.0, 0.8):
+        win = true_model._windows(tr, ACT, scale)
+        assert true_model._windows(tr, ACT.replace(gear_ratio=7.0), scale) is win  # the band θ/r does not depend on r
+        i = TD != 0
+        z, half = QD[i] / (scale * TD[i]), 1.2e-9 / np.abs(scale * TD[i])
+        enter, leave = z - half, z + half
+        ends = np.sort(np.concatenate((enter, leave)))
+        assert np.array_equal(win.pos, ends)
+        probe = np.concatenate((ends, 0.5 * (ends[1:] + ends[:-1]), [ends[0] - 1, ends[-1] + 1]))
+        want = [np.sum(ends < x) + np.sum(enter == x) for x in probe]
+        assert np.array_equal(win.state_of_point(probe), want)
+        assert win.below.tolist() == np.sign(TD[i]).tolist()
+        assert win.still_sign.tolist() == [1.0, -1.0, 0.0]
+        assert win.inside is win.inside and win.sums(tr) is win.sums(tr)
+    # q̇_l = 1e-10 at sample 8 (no torque rate): within θ/r = 1.2e-9, at rest at every compliance
+    rest = _traj(qd=np.where(np.arange(10) == 8, 1e-10, QD))
+    assert true_model._windows(rest, ACT, 1.0).still_sign.tolist() == [1.0, -1.0, 0.0]
+    _solve_and_check([rest], None, [1.0], ACT, [])
+    _solve_and_check([rest], None, [1.0], LOADED, [TorqueLimit(0.99 * float(ref(rest, LOADED, 0.0)["t"][0]))])
+    moving = _traj(qd=np.where(np.arange(10) == 8, 1e-8, QD))  # above θ/r: moving, sign +1
+    assert true_model._windows(moving, ACT, 1.0).still_sign.tolist() == [1.0, -1.0, 1.0]
+    _solve_and_check([moving], None, [1.0], ACT, [])
+    problem = DesignProblem(normalised(as_tasks(tr)), ACT, 1, None, [1.0], "sum")
+    x, value = true_model.solve(problem, [], 0.02, 0.02)
+    assert x == 0.02 and value == pytest.approx(ref(tr, ACT, 0.02)["e8"][0], rel=1e-9)
+    x, value = true_model.solve(problem, [VelocityLimit(1e3)], 0.02, 0.02)
+    assert x == 0.02
+    x, value = true_model.solve(problem, [], 0.0, None)  # unbounded above: the grid on [0, 0.5] holds the optimum
+    _solve_and_check([tr], None, [1.0], ACT, [], 0.0, 0.5)
+    assert x == pytest.approx(true_model.solve(problem, [], 0.0, 0.5)[0], rel=1e-12)
