@@ -11,7 +11,8 @@ zero torque or only samples of zero torque rate, explicit breakpoints with and w
 What must hold of every returned design:
 
 1. it meets every limit by the reference (to FEASIBILITY_RTOL);
-2. its reported energy is the reference's eq. 8 (rel 1e-9);
+2. its reported energy is the reference's eq. 8 less the net inertial work dt sum J ddq dq, its energy_exact_j the
+   per-sample eq. 8 of the nominal spring, its kinetic_residue_j that work (rel 1e-9);
 3. the certificate's lower bound is at most every feasible point found (grid, refined grid, the probe);
 4. a certified optimum costs no more than the best feasible point found;
 5. InfeasibleDesignError (or SolverError) only where nothing feasible is known (here: never when the probe
@@ -69,8 +70,12 @@ def reference_eta(traj, act, eta, breakpoints, alpha):
     current = tau_m / kt
     volt = rm * current + kt * dq
     base = reference(traj, act, b, alpha)  # only its elongation (independent of the gear)
+    eq8 = traj.dt_s * (current * volt).sum(axis=0)
+    residue = traj.dt_s * (act.inertia_kg_m2 * ddq * dq).sum(axis=0)  # the net inertial work
     return {
-        "energy": traj.dt_s * (current * volt).sum(axis=0),
+        "energy": eq8 - residue,  # the solver's objective: eq. 8 less the net inertial work
+        "eq8": eq8,
+        "residue": residue,
         "max_velocity_rad_per_s": np.abs(dq).max(axis=0),
         "max_torque_nm": np.abs(tau_m).max(axis=0),
         "max_current_a": np.abs(current).max(axis=0),
@@ -111,7 +116,8 @@ class Case:
         mesh = np.asarray(mesh, dtype=float)
         scales = self.scales if scales is None else scales
         wsum = sum(t[2] for t in self.tasks)
-        out = {"energy": np.zeros(mesh.shape[1])}
+        summed = ("energy", "eq8", "residue")  # weighted means over tasks x scales; the rest: worst case
+        out = {k: np.zeros(mesh.shape[1]) for k in summed}
         for traj, act, w, eta in self.tasks:
             for s in scales:
                 a = s * mesh
@@ -119,9 +125,10 @@ class Case:
                 ref["rms_velocity"] = rms_velocity(traj, act, self.b, a)
                 if self.thermal is not None:
                     ref["temperature"] = steady_temperature(ref["max_rms_current_a"] ** 2, act, self.thermal)
-                out["energy"] = out["energy"] + w / wsum / len(scales) * ref["energy"]
+                for k in summed:
+                    out[k] = out[k] + w / wsum / len(scales) * ref[k]
                 for k, v in ref.items():
-                    if k != "energy":
+                    if k not in summed:
                         out[k] = np.maximum(out[k], v) if k in out else v
         return out
 
@@ -230,9 +237,10 @@ def check(case, label, points, extra=(), must_be_feasible=False, linear=False):
         assert ref[k][0] <= bound * (1 + FEASIBILITY_RTOL) + 1e-12, f"{label}: {k} {ref[k][0]!r} > {bound!r}"
     e = float(ref["energy"][0])
     assert d.objective_value == pytest.approx(e, rel=1e-9, abs=1e-12), label  # (2)
-    nominal = float(case.evaluate(alpha[:, None], scales=[1.0])["energy"][0])  # the spring as made, no tolerance
-    assert d.energy_exact_j == pytest.approx(nominal, rel=1e-9, abs=1e-12), label
+    nominal = float(case.evaluate(alpha[:, None], scales=[1.0])["eq8"][0])  # the spring as made, no tolerance
+    assert d.energy_exact_j == pytest.approx(nominal, rel=1e-9, abs=1e-12), label  # eq. 8 per sample
     cert = d.certificate
+    assert cert.kinetic_residue_j == pytest.approx(float(ref["residue"][0]), rel=1e-7, abs=1e-9), label
     assert cert.energy_j == pytest.approx(e, rel=1e-9, abs=1e-12), label
     assert cert.gap_j == pytest.approx(cert.energy_j - cert.lower_bound_j, rel=1e-9, abs=1e-12)
     assert cert.gap_j >= -1e-9 * abs(cert.energy_j), label
@@ -395,15 +403,15 @@ def test_own_actuators_witness_is_feasible_and_above_the_bound():
     case, tasks, act, kw, witness = _own_actuators_case()
     ref = case.evaluate(witness[:, None])
     assert ref["max_rms_current_a"][0] <= case.limits["max_rms_current_a"]
-    assert ref["energy"][0] == pytest.approx(14.05299, rel=1e-5)
+    assert ref["energy"][0] == pytest.approx(14.00689, rel=1e-5)  # eq. 8 less the net inertial work
     d = design_spring(tasks, act, **kw)
-    assert d.certificate.lower_bound_j <= ref["energy"][0]  # the certificate is honest: a gap of 5.4 % is reported
+    assert d.certificate.lower_bound_j <= ref["energy"][0]  # the certificate is honest: a gap of 6.2 % is reported
     assert d.status == "bounded"
 
 
-@pytest.mark.xfail(strict=True, reason="bounded design 14.789 J is 5.2 % above the feasible spring "
-                   "(0.010978, 0.005835, 0.002110) of 14.053 J by the reference (two tasks with own actuators, "
-                   "tolerance 0.05, RMS current): the descent stops at alpha_3 = 0.00819 instead of ~0.0021")
+@pytest.mark.xfail(strict=True, reason="bounded design 14.903 J (0.010978, 0.004890, 0.008189) is 6.4 % above the "
+                   "feasible spring (0.010978, 0.005835, 0.002110) of 14.007 J by the reference (two tasks with own "
+                   "actuators, tolerance 0.05, RMS current limit): the descent stops at alpha_3 = 0.00819, not ~0.0021")
 def test_own_actuators_design_no_worse_than_a_feasible_spring():
     case, tasks, act, kw, witness = _own_actuators_case()
     d = design_spring(tasks, act, **kw)
