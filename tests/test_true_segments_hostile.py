@@ -409,9 +409,9 @@ def test_own_actuators_witness_is_feasible_and_above_the_bound():
     assert d.status == "bounded"
 
 
-@pytest.mark.xfail(strict=True, reason="bounded design 14.903 J (0.010978, 0.004890, 0.008189) is 6.4 % above the "
-                   "feasible spring (0.010978, 0.005835, 0.002110) of 14.007 J by the reference (two tasks with own "
-                   "actuators, tolerance 0.05, RMS current limit): the descent stops at alpha_3 = 0.00819, not ~0.0021")
+# Found by this campaign: the descent stalled at alpha_3 = 0.00819 (14.903 J, 6.4 % above the feasible spring
+# (0.010978, 0.005835, 0.002110) of 14.007 J) where the RMS coupling holds with equality; fixed by the moves that
+# trade two segments through a tight RMS coupling (segment_moves.coupled_pair_moves).
 def test_own_actuators_design_no_worse_than_a_feasible_spring():
     case, tasks, act, kw, witness = _own_actuators_case()
     d = design_spring(tasks, act, **kw)

@@ -2,7 +2,8 @@
 
 A dual point is made feasible (:func:`repair`), then improved one segment at a time exactly
 (:func:`descend`), and, where an elongation row holds with equality, by trading two segments along it
-(:func:`pair_moves`, sampled). None of these claims optimality: the dual bound does.
+(:func:`pair_moves`, sampled) or through a tight RMS coupling (:func:`coupled_pair_moves`). None of
+these claims optimality: the dual bound does.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import numpy as np
 
 from .intervals import in_set, minimize_pieces
 
-__all__ = ["descend", "repair", "pair_moves"]
+__all__ = ["descend", "repair", "pair_moves", "coupled_pair_moves"]
 
 
 def descend(segs, cp, alpha, obj, sweeps=60):
@@ -36,31 +37,11 @@ def descend(segs, cp, alpha, obj, sweeps=60):
     """
     alpha = alpha.copy()
     rhs = cp.rhs()
-    n_q = cp.n - cp.nl
     chans = np.array([sg.channels_at(float(x)) for sg, x in zip(segs, alpha)])  # (m, K)
     for _ in range(sweeps):
         improved = False
         for s, sg in enumerate(segs):
-            lo, hi = sg.set_lo, sg.set_hi
-            if cp.nl:  # elongation: g_j,s α_s <= e_j - Σ_{t≠s} g_j,t α_t
-                room = rhs[: cp.nl] - (cp.G @ alpha - cp.G[:, s] * alpha[s])
-                gs = cp.G[:, s]
-                caps = [room[j] / gs[j] for j in range(cp.nl) if gs[j] > 0]
-                if caps:
-                    hi = np.minimum(hi, min(caps))
-                    keep = lo <= hi
-                    lo, hi = lo[keep], hi[keep]
-            subs = []
-            for q in range(n_q):  # each RMS coupling: this segment's share below what the others leave
-                others = float(np.sum(chans[:, 1 + q]) - chans[s, 1 + q])
-                subs.append((float(sg.a2[1 + q]), sg.A1[1 + q], sg.A0[1 + q], float(rhs[cp.nl + q] - others)))
-            if not lo.size:
-                continue
-            try:
-                best = minimize_pieces(sg.pos, sg.state_of_point, float(obj @ sg.a2), obj @ sg.A1, obj @ sg.A0, lo, hi,
-                                       subs)
-            except ValueError:  # unbounded on this segment's set without the multipliers: keep its compliance
-                continue
+            best = _best_for(segs, cp, alpha, chans, s, obj, rhs)
             if best is None:
                 continue
             old = float(obj @ chans[s])
@@ -71,6 +52,98 @@ def descend(segs, cp, alpha, obj, sweeps=60):
         if not improved:
             break
     return alpha, float(np.sum(chans @ obj))
+
+
+def _best_for(segs, cp, alpha, chans, s, obj, rhs):
+    """Segment ``s``'s exact optimum ``(x, value)`` with every other segment held, or None (nothing feasible)."""
+    sg = segs[s]
+    lo, hi = sg.set_lo, sg.set_hi
+    if cp.nl:  # elongation: g_j,s α_s <= e_j - Σ_{t≠s} g_j,t α_t
+        room = rhs[: cp.nl] - (cp.G @ alpha - cp.G[:, s] * alpha[s])
+        gs = cp.G[:, s]
+        caps = [room[j] / gs[j] for j in range(cp.nl) if gs[j] > 0]
+        if caps:
+            hi = np.minimum(hi, min(caps))
+            keep = lo <= hi
+            lo, hi = lo[keep], hi[keep]
+    if not lo.size:
+        return None
+    subs = []
+    for q in range(cp.n - cp.nl):  # each RMS coupling: this segment's share below what the others leave
+        others = float(np.sum(chans[:, 1 + q]) - chans[s, 1 + q])
+        subs.append((float(sg.a2[1 + q]), sg.A1[1 + q], sg.A0[1 + q], float(rhs[cp.nl + q] - others)))
+    try:
+        best = minimize_pieces(sg.pos, sg.state_of_point, float(obj @ sg.a2), obj @ sg.A1, obj @ sg.A0, lo, hi, subs)
+    except ValueError:  # unbounded on this segment's set without the multipliers: keep its compliance
+        return None
+    return None if best is None else (best[0], best[1])
+
+
+def coupled_pair_moves(segs, cp, alpha, obj, points=33, max_segments=24):
+    r"""One pass of moves that trade two segments through a tight RMS coupling: one sampled, the other exact.
+
+    Coordinate descent stalls where an RMS coupling holds with equality: lowering one segment's
+    energy needs room that only another segment can give. For each ordered pair :math:`(s, t)`
+    segment :math:`s` is moved over ``points`` samples of its set and :math:`t` takes its exact
+    optimum given the rest (:func:`descend`'s step); the best pair that lowers the objective and
+    meets every coupling is taken. A local improvement (the dual bound says how good), run only
+    with quadratic couplings and at most ``max_segments`` segments (its cost grows as
+    :math:`m^2`). Returns ``(α, improved)``.
+
+    Parameters
+    ----------
+    segs : list of _Segment
+        The segments' pieces and sets.
+    cp : _Couplings
+        The coupling rows.
+    alpha : ndarray, shape (m,)
+        The start, meeting every coupling [rad/(N·m)].
+    obj : ndarray, shape (K,)
+        Weights of the channels in the objective.
+    points : int, default 33
+        Samples of the moved segment's set.
+    max_segments : int, default 24
+        Above this many segments the move is not tried.
+    """
+    m = len(segs)
+    if cp.n == cp.nl or m > max_segments or m < 2:
+        return alpha, False
+    rhs = cp.rhs()
+    chans = np.array([sg.channels_at(float(x)) for sg, x in zip(segs, alpha)])
+    per = chans @ obj
+    cur = float(per.sum())
+    best_total, best = cur - 1e-12 * max(abs(cur), 1e-300), None
+    span = 4.0 * max(float(np.max(alpha)), 1e-9)
+    for s in range(m):
+        sg = segs[s]
+        top = min(float(sg.set_hi[-1]), float(sg.set_lo[0]) + span)
+        xs = np.linspace(float(sg.set_lo[0]), top, points)
+        xs = xs[in_set(xs, sg.set_lo, sg.set_hi)]
+        cs = sg.channels_many(xs)  # (K, len(xs))
+        for k, x in enumerate(xs):
+            a = alpha.copy()
+            a[s] = x
+            ch = chans.copy()
+            ch[s] = cs[:, k]
+            rest = float(per.sum() - per[s] + obj @ cs[:, k])
+            for t in range(m):
+                if t == s:
+                    continue
+                res = _best_for(segs, cp, a, ch, t, obj, rhs)
+                if res is None:
+                    continue
+                total = rest - per[t] + res[1]
+                if total < best_total:
+                    best_total, best = total, (s, x, t, res[0])
+    if best is None:
+        return alpha, False
+    s, x, t, y = best
+    out = alpha.copy()
+    out[s], out[t] = x, y
+    use = cp.usage(segs, out)
+    if not cp.meets(use):  # the sample's couplings with t at its optimum: checked as a whole before taking it
+        return alpha, False
+    return out, True
 
 
 def repair(segs, cp, alpha):

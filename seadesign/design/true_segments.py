@@ -70,7 +70,7 @@ from .constraints import ElongationLimit, TorqueLimit, VelocityLimit, VoltageLim
 from .drive_limits import CurrentLimit, RmsCurrentLimit, WindingTemperatureLimit
 from .errors import InfeasibleDesignError, SolverError
 from .intervals import feasible_set, in_set, minimize_pieces
-from .segment_moves import descend, pair_moves, repair
+from .segment_moves import coupled_pair_moves, descend, pair_moves, repair
 from .true_model import _Block, _forbidden
 
 __all__ = ["COVERS", "covers", "solve", "SegmentCertificate"]
@@ -572,12 +572,16 @@ def _solve(segs, cp, quad, start):
         if certified(e):
             break
     best_e, best_a, origin = min(descended, key=lambda t: t[0])
-    if not certified(best_e):  # trade segments along tight elongation rows from the best, then descend again
+    if not certified(best_e):  # trade segments along tight couplings from the best, then descend again
         for _ in range(8):
             moved_a, moved = pair_moves(segs, cp, best_a, energy)
             if not moved:
+                moved_a, moved = coupled_pair_moves(segs, cp, best_a, energy)
+            if not moved:
                 break
             best_a, best_e = descend(segs, cp, moved_a, energy)
+            if certified(best_e):
+                break
     gap = best_e - bound
     rel = gap / max(abs(best_e), 1e-300)
     cert = SegmentCertificate(energy_j=best_e, kinetic_residue_j=None, lower_bound_j=float(bound), gap_j=float(gap),
