@@ -13,7 +13,7 @@ constraints that make it infeasible), the best candidate per motor, and the Pare
 energy per cycle against a size measure of the motor.
 
 Energy per cycle
-    Each task's trajectory is one cycle (as :func:`seadesign.data.gait` gives); the table's
+    Each task's trajectory is one cycle (as :func:`seadesign.data.gait <seadesign.gait_data.gait>` gives); the table's
     energies are the weighted *mean* over the tasks, :math:`\sum_k w_k E_k/\sum_k w_k` [J per
     cycle], weights read as shares of cycles. The design minimises :math:`\sum_k w_k E_k`, the
     same minimiser.
@@ -340,7 +340,7 @@ def design_actuator(tasks, motors=None, gear_ratios=None, *, weights=None, coulo
     Parameters
     ----------
     tasks : LoadTrajectory, Task or sequence of them
-        The activities, one cycle each (e.g. :func:`seadesign.data.gait`).
+        The activities, one cycle each (e.g. :func:`seadesign.data.gait <seadesign.gait_data.gait>`).
     motors : dict, sequence of str or of Motor, optional
         The motors; the whole catalogue by default (``seadesign.motors.load_catalogue``).
     gear_ratios : array_like

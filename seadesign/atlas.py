@@ -1,6 +1,6 @@
 """A design atlas on the public gait data (Chapter 6): one optimal spring per joint and activity.
 
-Every function here takes real load trajectories (:func:`seadesign.data.gait`)
+Every function here takes real load trajectories (:func:`seadesign.data.gait <seadesign.gait_data.gait>`)
 and returns tidy :class:`pandas.DataFrame` rows that the chapter prints:
 
 * :func:`design_cell` — for one trajectory and actuator: the unconstrained and
@@ -84,17 +84,17 @@ def paper_limits(max_elongation_deg: float = 15.0) -> dict:
 
 def load_tasks(names=None, joints=("knee", "ankle"), body_mass_kg: float = 70.0, derivatives: str = "default",
                extra_csv=None, max_harmonic: int | None = None) -> dict:
-    """Committed gait trajectories as ``{(name, joint): LoadTrajectory}``, each read as :func:`seadesign.data.gait` reads it.
+    """Committed gait trajectories as ``{(name, joint): LoadTrajectory}``, each read as :func:`seadesign.data.gait <seadesign.gait_data.gait>` reads it.
 
     Parameters
     ----------
     names : sequence of str, optional
-        Names of :func:`seadesign.data.gait_names` (all by default).
+        Names of :func:`seadesign.data.gait_names <seadesign.gait_data.gait_names>` (all by default).
     joints : sequence of {"knee", "ankle"}
     body_mass_kg : float, default 70
         Body mass that scales the torques [kg].
     derivatives : {"default", "periodic", "published", "spectral"}
-        As in :func:`seadesign.data.gait`: by default a cycle is read by its 10-harmonic periodic
+        As in :func:`seadesign.data.gait <seadesign.gait_data.gait>`: by default a cycle is read by its 10-harmonic periodic
         fit and a transfer (sit-to-stand) with its published derivatives. The spectral route's
         :class:`~seadesign.trajectories.OpenCycleWarning` is silenced (the gaps are reported by
         :func:`derivative_comparison`).
@@ -102,7 +102,7 @@ def load_tasks(names=None, joints=("knee", "ankle"), body_mass_kg: float = 70.0,
         A user's own CSV in the same layout, added under its file stem. ``"default"`` and
         ``"periodic"`` read it as a cycle (the 10-harmonic fit, or ``max_harmonic``).
     max_harmonic : int, optional
-        Harmonics of the fit [-], as in :func:`seadesign.data.gait`.
+        Harmonics of the fit [-], as in :func:`seadesign.data.gait <seadesign.gait_data.gait>`.
     """
     names = _data.gait_names() if names is None else _str_sequence("names", names)
     joints = _str_sequence("joints", joints)

@@ -35,7 +35,7 @@ def activity_kind(name: str) -> str:
     Parameters
     ----------
     name : str
-        A name of :func:`seadesign.data.gait_names`.
+        A name of :func:`seadesign.data.gait_names <seadesign.gait_data.gait_names>`.
     """
     from .data import load_gait_manifest
 
@@ -52,12 +52,12 @@ def activity_kind(name: str) -> str:
 
 
 def reading_options(name: str, reading: str = "default") -> dict:
-    """The :func:`seadesign.data.gait` keywords of a reading of a packaged trajectory.
+    """The :func:`seadesign.data.gait <seadesign.gait_data.gait>` keywords of a reading of a packaged trajectory.
 
     Parameters
     ----------
     name : str
-        A name of :func:`seadesign.data.gait_names`.
+        A name of :func:`seadesign.data.gait_names <seadesign.gait_data.gait_names>`.
     reading : {"default", "periodic", "published"}
         ``"periodic"``: ``derivatives="spectral", max_harmonic=10`` (one cycle, Fourier fit, closed);
         ``"published"``: the file's derivatives; ``"default"``: periodic for a cycle, published for a
@@ -82,7 +82,7 @@ def task(name: str, joint: str = "knee", body_mass_kg: float = 70.0, reading: st
     Parameters
     ----------
     name : str
-        A name of :func:`seadesign.data.gait_names`.
+        A name of :func:`seadesign.data.gait_names <seadesign.gait_data.gait_names>`.
     joint : {"knee", "ankle"}
         The joint.
     body_mass_kg : float, default 70

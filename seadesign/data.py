@@ -6,8 +6,8 @@ columns the paper derives (spring torque, motor velocity and acceleration,
 supplied voltage from eq. 5). The same loader reads a real bench's logs in that
 schema (the ``true_*`` columns are optional: a real bench does not have them).
 
-:func:`gait` reads one of the committed public gait trajectories (``data/gait``, checked
-against its own manifest) by name and joint; :func:`gait_trajectory` reads any CSV in that
+:func:`~seadesign.gait_data.gait` reads one of the committed public gait trajectories (``data/gait``, checked
+against its own manifest) by name and joint; :func:`~seadesign.gait_data.gait_trajectory` reads any CSV in that
 layout (``knee_time, knee_position, …``; torques in N·m/kg), e.g. a user's own, scaled by a
 body mass.
 

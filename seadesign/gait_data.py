@@ -33,7 +33,7 @@ class GaitDataError(ValueError):
 
 
 def gait_dir() -> Path:
-    """The shipped public gait data set, ``data/gait`` (:func:`data_root`)."""
+    """The shipped public gait data set, ``data/gait`` (:func:`seadesign.data.data_root`)."""
     return data_root() / "gait"
 
 

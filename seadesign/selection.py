@@ -308,7 +308,7 @@ def select_drives(tasks, catalogue=None, *, weights=None, manufacturers=None, vo
     Parameters
     ----------
     tasks : LoadTrajectory, Task or sequence of them
-        The activities (one cycle each), e.g. :func:`seadesign.data.gait`.
+        The activities (one cycle each), e.g. :func:`seadesign.data.gait <seadesign.gait_data.gait>`.
     catalogue : Catalogue, optional
         Default :func:`seadesign.catalogue.load_catalogue` (maxon and Faulhaber).
     weights : sequence of float, optional

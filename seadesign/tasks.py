@@ -1,6 +1,6 @@
 """Design for real tasks (beyond the paper): several tasks, uncertainty, gear-ratio co-design.
 
-The loads are the public gait trajectories (:func:`seadesign.data.gait`);
+The loads are the public gait trajectories (:func:`seadesign.data.gait <seadesign.gait_data.gait>`);
 :mod:`seadesign.atlas` builds Chapter 6's tables from these tools.
 
 * :func:`cross_task_costs` — what each single-task optimum costs on the other tasks;
