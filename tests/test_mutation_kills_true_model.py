@@ -435,3 +435,86 @@ def test_windows_states_and_bounds_edge_cases():
     x, value = true_model.solve(problem, [], 0.0, None)  # unbounded above: the grid on [0, 0.5] holds the optimum
     _solve_and_check([tr], None, [1.0], ACT, [], 0.0, 0.5)
     assert x == pytest.approx(true_model.solve(problem, [], 0.0, 0.5)[0], rel=1e-12)
+
+
+@pytest.mark.parametrize("tdd5", [40.0, 0.0], ids=["tau_dd", "constant"])
+def test_forbidden_sets_of_a_dominant_sample_without_a_torque_rate(tdd5):
+    """A load torque of 200 N·m at sample 5 (no torque rate, sign fixed +): its motor torque sets the peak; with
+    τ̈_l = 0 there too it is constant in α, and a bound below it forbids every compliance."""
+    from seadesign.design.intervals import feasible_set, in_set
+
+    tr = _traj(tau=np.where(np.arange(10) == 5, 200.0, TAU), tdd=np.where(np.arange(10) == 5, tdd5, TDD))
+    for act in (ACT, LOADED):
+        blk = true_model._Block(DesignProblem(normalised(as_tasks(tr)), act, 1, None, [1.0], "sum").scenarios[0])
+        probes = np.linspace(-0.2, 0.2, 2001)
+        t = ref(tr, act, probes)["t"]
+        for q in (0.0, 0.3, 0.7, 1.0):
+            for bound in (float(np.quantile(t, q)) * (1 + 1e-7), float(np.quantile(t, q)) * (1 - 1e-7)):
+                set_lo, set_hi = feasible_set(*true_model._forbidden(blk, TorqueLimit(bound)), -0.2, 0.2)
+                assert np.array_equal(in_set(probes, set_lo, set_hi), t <= bound), (q, bound)
+        if tdd5 == 0.0:  # constant: one value everywhere, allowed or forbidden as a whole
+            problem = DesignProblem(normalised(as_tasks(tr)), act, 1, None, [1.0], "sum")
+            with pytest.raises(InfeasibleDesignError) as exc:
+                true_model.solve(problem, [TorqueLimit(float(np.min(t)) * (1 - 1e-7))], 0.0, 0.1)
+            assert exc.value.conflicts == ("max_torque_nm",)
+
+
+def test_band_edge_and_upper_bound_in_solve_checked():
+    """A sample without a torque rate at exactly the band θ/r rests (|q̇_m| <= θ, closed); the upper compliance bound
+    is passed to both solves of ``solve_checked``; a limit met with equality at the free optimum did not move it."""
+    from seadesign.model import standstill_threshold_rad_per_s
+
+    band = standstill_threshold_rad_per_s(_traj(), ACT) / ACT.gear_ratio
+    edge = _traj(qd=np.where(np.arange(10) == 8, band, QD))
+    assert true_model._windows(edge, ACT, 1.0).still_sign.tolist() == [1.0, -1.0, 0.0]
+    tr = _traj()
+    problem = DesignProblem(normalised(as_tasks(tr)), ACT, 1, None, [1.0], "sum")
+    x0 = true_model.solve_checked(problem, [], 0.0, 0.1)[0]
+    assert x0 > 0.02
+    x1 = true_model.solve_checked(problem, [], 0.0, 0.01)[0]
+    assert x1 == pytest.approx(0.01, rel=1e-11)
+    x = true_model.solve_checked(problem, [RmsCurrentLimit(1e3)], 0.0, 0.01)[0]
+    assert x == pytest.approx(0.01, rel=1e-11)
+    # the peak velocity falls from 60 rad/s at α = 0 to about 21 at α ≈ 0.042 and rises again; eq. 8 is least near
+    # α ≈ 0.035, where it is about 24: a bound of 22 allows only α ≈ [0.039, 0.046], above an upper bound of 0.037
+    g = np.linspace(0.0, 0.1, 10001)
+    v = ref(tr, ACT, g)["v"]
+    vel = VelocityLimit(22.0)
+    assert np.min(g[v <= 22.0]) > 0.038 and np.max(g[v <= 22.0]) < 0.047 and ref(tr, ACT, x0)["v"][0] > 23.0
+    with pytest.raises(InfeasibleDesignError):
+        true_model.solve_checked(problem, [vel], 0.0, 0.037)
+    report = {}
+    x, *_ = true_model.solve_checked(problem, [vel], 0.0, 0.1, report)
+    assert report["moved_by"] == (vel.name,) and 0.038 < x < 0.047
+    assert ref(tr, ACT, x)["v"][0] <= vel.bound * (1 + 1e-9)
+    t0 = true_model.limits_with_friction(problem.tasks, ACT, [TorqueLimit(1e3)], x0)["max_torque_nm"][0]
+    report = {}
+    true_model.solve_checked(problem, [TorqueLimit(t0), vel], 0.0, 0.1, report)
+    assert report["moved_by"] == (vel.name,)  # the torque limit holds with equality there: it did not move it
+
+
+def test_solve_merged_states_of_two_tasks(monkeypatch):
+    """The state ``solve`` hands the kernel for several scenarios: ends below x plus the entering ends at x, counted
+    from the two tasks' windows by hand (the kernel is wrapped to see its arguments)."""
+    seen = []
+    kernel = true_model.minimize_pieces
+
+    def spy(pos, state_of_point, *args):
+        seen.append((pos, state_of_point))
+        return kernel(pos, state_of_point, *args)
+
+    monkeypatch.setattr(true_model, "minimize_pieces", spy)
+    trs = [_traj(), _traj(**TR2)]
+    _solve_and_check(trs, [3.0, 1.0], [1.0], ACT, [])
+    pos, sop = seen[-1]
+    enter = np.concatenate([t.velocity_rad_per_s[t.torque_rate_nm_per_s != 0] / t.torque_rate_nm_per_s[
+        t.torque_rate_nm_per_s != 0] - 1.2e-9 * (1.3 if k else 1.0) / np.abs(t.torque_rate_nm_per_s[
+            t.torque_rate_nm_per_s != 0]) for k, t in enumerate(trs)])
+    leave = 2 * np.concatenate([t.velocity_rad_per_s[t.torque_rate_nm_per_s != 0] / t.torque_rate_nm_per_s[
+        t.torque_rate_nm_per_s != 0] for t in trs]) - enter
+    ends = np.sort(np.concatenate((enter, leave)))
+    assert np.allclose(pos, ends, rtol=1e-15, atol=0) and pos.size == 28
+    probe = np.concatenate((pos, 0.5 * (pos[1:] + pos[:-1])))
+    want = [np.sum(pos < x) + np.sum(np.isclose(enter, x, rtol=1e-15, atol=0)) for x in probe]
+    assert max(want[:28]) > 0 and want[28:] == [k + 1 for k in range(27)]
+    assert np.array_equal(sop(probe), want)
