@@ -143,6 +143,7 @@ def test_winding_temperature_and_fallback_entries():
     out = true_model.limits_with_friction(normalised(as_tasks(tr)), ACT, [power, con], 0.02,
                                           fallback={power.name: [3.0, 10.0]})
     assert list(out) == [power.name, con.name] and out[power.name] == (3.0, 10.0)
+    assert out[con.name] == table[con.name]  # the limit after one not covered is still evaluated
     out = true_model.limits_with_friction(normalised(as_tasks(tr)), ACT, [power, con], 0.02)
     assert list(out) == [con.name]
     out = true_model.limits_with_friction(normalised(as_tasks(tr)), ACT, [power], 0.02, fallback={})
@@ -332,6 +333,12 @@ def test_elongation_limit_of_a_zero_torque_scenario_forbids_nothing():
     x0, value0 = true_model.solve(problem, [], 0.0, 0.1)
     assert (x, value) == (x0, value0)
     _solve_and_check([tr], None, [1.0], ACT, [ElongationLimit(1e-6)])
+    # with a binding velocity limit after it: the limits' forbidden ends are concatenated in turn
+    v = ref(tr, ACT, np.linspace(0.0, 0.1, 2001))["v"]
+    vel = VelocityLimit(0.5 * (float(np.min(v)) + float(ref(tr, ACT, x0)["v"][0])))
+    assert vel.bound < ref(tr, ACT, x0)["v"][0]
+    x, _, _, _ = _solve_and_check([tr], None, [1.0], ACT, [ElongationLimit(1e-6), vel])
+    assert x != pytest.approx(x0, rel=1e-6)
 
 
 @pytest.mark.parametrize("scale", [1.0, 0.9])
