@@ -381,6 +381,14 @@ def test_forbidden_sets_against_point_membership(act, scale):
         for make, f in ((TorqueLimit, 1.0), (CurrentLimit, 1.0 / ACT.torque_constant_nm_per_a)):
             set_lo, set_hi = feasible_set(*true_model._forbidden(blk, make(bound * f)), -0.2, 0.2)
             assert np.array_equal(in_set(near, set_lo, set_hi), t_near * f <= bound * f), (bound, make)
+    # a bound equal to the peak torque at the window's centre: inside the window (sign 0) it is met on one side of the
+    # centre only (the torque's slope in α), so the window itself is cut
+    within = z0 + h0 * np.array([-0.9, -0.7, -0.5, -0.3, -0.1, 0.1, 0.3, 0.5, 0.7, 0.9])
+    t_within = ref(big, act, scale * within)["t"]
+    bound = float(ref(big, act, scale * np.array([z0]))["t"][0])
+    assert 0 < np.sum(t_within <= bound) < within.size
+    set_lo, set_hi = feasible_set(*true_model._forbidden(blk, TorqueLimit(bound)), -0.2, 0.2)
+    assert np.array_equal(in_set(within, set_lo, set_hi), t_within <= bound)
     inside = t_near[2:7] <= t_near[4] * (1 + 1e-9)
     assert inside.all() and (t_near[0] > t_near[4] * (1 + 1e-6) or t_near[-1] > t_near[4] * (1 + 1e-6))
 
