@@ -383,12 +383,21 @@ def test_forbidden_sets_against_point_membership(act, scale):
             assert np.array_equal(in_set(near, set_lo, set_hi), t_near * f <= bound * f), (bound, make)
     # a bound equal to the peak torque at the window's centre: inside the window (sign 0) it is met on one side of the
     # centre only (the torque's slope in α), so the window itself is cut
+    # (and, with sample 0's velocity and torque rate negated, z_0 the same, on the other side)
     within = z0 + h0 * np.array([-0.9, -0.7, -0.5, -0.3, -0.1, 0.1, 0.3, 0.5, 0.7, 0.9])
-    t_within = ref(big, act, scale * within)["t"]
-    bound = float(ref(big, act, scale * np.array([z0]))["t"][0])
-    assert 0 < np.sum(t_within <= bound) < within.size
-    set_lo, set_hi = feasible_set(*true_model._forbidden(blk, TorqueLimit(bound)), -0.2, 0.2)
-    assert np.array_equal(in_set(within, set_lo, set_hi), t_within <= bound)
+    flip = _traj(qd=np.where(np.arange(10) == 0, -0.8, QD), td=np.where(np.arange(10) == 0, -20.0, TD),
+                 tau=np.where(np.arange(10) == 0, 200.0, TAU), tdd=np.where(np.arange(10) == 0, -3000.0, TDD))
+    sides = []
+    for tr_cut in (big, flip):
+        b_cut = true_model._Block(DesignProblem(normalised(as_tasks(tr_cut)), act, 1, None, [scale],
+                                                "sum").scenarios[0])
+        t_within = ref(tr_cut, act, scale * within)["t"]
+        bound = float(ref(tr_cut, act, scale * np.array([z0]))["t"][0])
+        assert 0 < np.sum(t_within <= bound) < within.size
+        set_lo, set_hi = feasible_set(*true_model._forbidden(b_cut, TorqueLimit(bound)), -0.2, 0.2)
+        assert np.array_equal(in_set(within, set_lo, set_hi), t_within <= bound)
+        sides.append(bool(t_within[0] <= bound))
+    assert sides[0] != sides[1]  # one cut keeps the window's lower part, the other its upper part
     inside = t_near[2:7] <= t_near[4] * (1 + 1e-9)
     assert inside.all() and (t_near[0] > t_near[4] * (1 + 1e-6) or t_near[-1] > t_near[4] * (1 + 1e-6))
 
