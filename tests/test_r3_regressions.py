@@ -100,3 +100,36 @@ def test_design_actuator_designs_eq10_springs_on_the_true_model():
     assert d.model == "true" and d.certificate is not None
     assert d.certificate.lower_bound_j <= d.objective_value * (1 + 1e-9)
     assert row["energy_exact_j"] == pytest.approx(d.energy_exact_j, rel=1e-12)
+
+
+def test_a_tie_between_two_tasks_windows_counts_the_entering_end_first():
+    """Several tasks' window ends merged with a plain stable sort put one task's leaving end before another's
+    entering end at an exact tie, so the state at that compliance counted the wrong event (0.14634 J against
+    0.13860 J by eq. 8 sample by sample). Found by the mutation campaign on true_model.py."""
+    from test_mutation_kills_true_model import QD, TD, _traj, ref
+
+    from seadesign.design import true_model
+    from seadesign.design.problem import DesignProblem, as_tasks, normalised
+
+    from seadesign.design.true_model import _Windows
+    from seadesign.model import standstill_threshold_rad_per_s
+
+    qd, td = QD.copy(), TD.copy()
+    td[1] = 20.0
+    tie = None
+    for q1 in 0.8000000024 + 1e-17 * np.arange(-400, 400):  # sample 1's window starting where sample 0's ends
+        qd[1] = q1
+        tr = _traj(qd=qd, td=td)
+        win = _Windows(tr, 1.0, standstill_threshold_rad_per_s(tr, ACT) / ACT.gear_ratio)  # the package's ends
+        k0, k1 = (int(np.flatnonzero(win.moving == i)[0]) for i in (0, 1))
+        if win.leave[k0] == win.enter[k1]:
+            tie = float(win.leave[k0])
+            break
+    assert tie is not None, "the case needs an exact tie"
+    leave0 = tie
+    for act in (ACT, ACT.with_gear_efficiency(0.8, direction_dependent=True)):
+        problem = DesignProblem(normalised(as_tasks([tr, tr], weights=[0.5, 0.5])), act, 1, None, [1.0], "sum")
+        x, value = true_model.solve(problem, [], leave0, leave0)
+        want = ref(tr, act, np.array([leave0]))
+        assert x == leave0
+        assert abs(value - float(want["e8"][0])) <= 1e-9 * float(want["mag"][0])

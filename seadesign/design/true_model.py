@@ -119,6 +119,7 @@ class _Windows:
         kind = np.concatenate((np.zeros(m, dtype=np.int8), np.ones(m, dtype=np.int8)))
         self.order = np.lexsort((kind, pos))  # entering before leaving at a tie
         self.pos = pos[self.order]
+        self.kinds = kind[self.order]  # 0 entering, 1 leaving, in the sorted order (to merge several tasks)
         self.enters = np.sort(enter)
         self.enter, self.leave = enter, leave
         # the Coulomb sign below the window (α → -∞) and above it: sign(v) = -sign(τ̇)
@@ -341,7 +342,8 @@ def solve(problem, constraints, lower, upper):
         merged = None
     else:  # every scenario's events in one sorted list
         allpos = np.concatenate([b.win.pos for b in blocks])
-        merged = np.argsort(allpos, kind="stable")
+        # entering before leaving at a tie across tasks too, as within one (state_of_point counts entering ends)
+        merged = np.lexsort((np.concatenate([b.win.kinds for b in blocks]), allpos))
         pos = allpos[merged]
         enters = np.sort(np.concatenate([b.win.enters for b in blocks]))
         inside = None

@@ -228,7 +228,8 @@ def _structure(tasks, actuator, load):
     if len(tasks) == 1:  # the trajectory's own cached prefix sums; the weight stays in the coefficients
         return wins[0].pos, wins[0].state_of_point, sums[0].prefix(load), sums, weights, False
     allpos = np.concatenate([w.pos for w in wins])
-    merged = np.argsort(allpos, kind="stable")
+    # entering before leaving at a tie across tasks too, as within one (state_of_point counts entering ends)
+    merged = np.lexsort((np.concatenate([w.kinds for w in wins]), allpos))
     pos = allpos[merged]
     enters = np.sort(np.concatenate([w.enters for w in wins]))
 
